@@ -1,0 +1,12 @@
+# Every bench/bench_<area>.cpp is one Google Benchmark program. Benchmarks are never test gates.
+find_package(benchmark REQUIRED)
+find_package(OpenMP)
+file(GLOB _benches CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
+foreach(_src IN LISTS _benches)
+  get_filename_component(_name ${_src} NAME_WE)
+  add_executable(${_name} ${_src})
+  target_link_libraries(${_name} PRIVATE vdem::vdem vdem_options benchmark::benchmark)
+  if(TARGET vdem_sim)
+    target_link_libraries(${_name} PRIVATE vdem_sim)
+  endif()
+endforeach()

@@ -1,0 +1,58 @@
+// vdem — hysteretic normal law of Walton and Braun (paper eq. 6, SPEC §3).
+// Loading follows K1 = K^n; unloading and reloading follow the K2 = E_r K^n line through the
+// largest past overlap D, until it meets K1 again:
+//   f_n = max(0, min(K1 delta, K2 (delta - (1 - 1/E_r) D))).
+// Never tensile. E_r = 1 is the linear spring.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "validate.hpp"
+
+namespace vdem {
+
+struct HystereticNormal {
+  static constexpr bool enabled = true;
+  struct Params {
+    double k_load = 0;        // K^n [F/L]
+    double unload_ratio = 1;  // E_r [-], >= 1
+    [[nodiscard]] std::string validate() const {
+      if (auto m = require_positive("k_normal", k_load); !m.empty()) return m;
+      if (!(unload_ratio >= 1) || !std::isfinite(unload_ratio))
+        return describe("unload_ratio (E_r)", unload_ratio, "a finite number >= 1");
+      return {};
+    }
+    [[nodiscard]] constexpr double k_unload() const noexcept { return unload_ratio * k_load; }  // [F/L]
+  };
+  struct State {
+    double max_overlap = 0;  // D [L], largest overlap of this contact so far
+  };
+  struct Result {
+    double force;  // [F] >= 0, along n (repulsive)
+    State next;
+    double dissipated;  // [F L] energy lost to hysteresis in this evaluation, >= 0
+  };
+
+  // Energy dissipated by loading a fresh contact to a largest overlap D: the K1 work minus what
+  // the K2 line gives back, (1 - 1/E_r) K1 D^2 / 2. It depends on D alone, so the dissipation of
+  // a step is exact whatever the overlap did within it.
+  [[nodiscard]] static constexpr double dissipation_at(const Params& p, double max_overlap) noexcept {
+    return 0.5 * (1 - 1 / p.unload_ratio) * p.k_load * max_overlap * max_overlap;
+  }
+
+  [[nodiscard]] static constexpr Result evaluate(const Params& p, State s, double overlap) noexcept {
+    const double d = std::max(s.max_overlap, overlap);
+    const double unload = p.k_unload() * (overlap - (1 - 1 / p.unload_ratio) * d);
+    const double f = std::max(0.0, std::min(p.k_load * overlap, unload));
+    return {f, {d}, dissipation_at(p, d) - dissipation_at(p, s.max_overlap)};
+  }
+
+  // Elastic energy recoverable from a contact carrying `force`: it unloads along K2.
+  [[nodiscard]] static constexpr double stored_energy(const Params& p, double force) noexcept {
+    return 0.5 * force * force / p.k_unload();
+  }
+};
+
+}  // namespace vdem

@@ -1,0 +1,73 @@
+// vdem — incremental rolling-resistance spring (paper eqs. 5 and 8, SPEC §3).
+// The printed law is force-like: m_c <- m_c - K^m (omega_i - omega_j) dt, |m_c| <= tan(phi_m) f_n,
+// both in force units. The torque applied is L m_c on i and -L m_c on j, with lever arm
+// L = lever_scale * R* + lever_fixed (default R*: scale 1, fixed 0; the literal "lbf.in/rad"
+// reading is scale 0, fixed 1 in). In torque units the stiffness is K^m L and the cap
+// tan(phi_m) L f_n.
+#pragma once
+
+#include <cmath>
+#include <string>
+
+#include "tangential_coulomb.hpp"
+#include "validate.hpp"
+
+namespace vdem {
+
+struct RollingSpring {
+  static constexpr bool enabled = true;
+  struct Params {
+    double k_rolling = 0;       // K^m [F/rad]
+    double friction = 0;        // tan(phi_m) [-], >= 0
+    double lever_scale = 1;     // [-] L = lever_scale R* + lever_fixed
+    double lever_fixed = 0;     // [L]
+    [[nodiscard]] std::string validate() const {
+      if (auto m = require_positive("k_rolling", k_rolling); !m.empty()) return m;
+      if (auto m = require_non_negative("rolling_friction (tan phi_m)", friction); !m.empty())
+        return m;
+      if (auto m = require_non_negative("rolling_lever_scale", lever_scale); !m.empty()) return m;
+      if (auto m = require_non_negative("rolling_lever_fixed", lever_fixed); !m.empty()) return m;
+      if (!(lever_scale > 0 || lever_fixed > 0))
+        return describe("rolling lever", 0.0, "lever_scale > 0 or lever_fixed > 0");
+      return {};
+    }
+    [[nodiscard]] constexpr double lever(double r_eff) const noexcept {
+      return lever_scale * r_eff + lever_fixed;  // [L]
+    }
+  };
+  struct State {
+    double moment = 0;  // m_c [F], the force-like rolling spring
+  };
+  struct Result {
+    double torque;  // [F L] on i (j receives -torque)
+    State next;
+    double dissipated;  // [F L] energy lost to rolling slip in this evaluation, >= 0
+  };
+
+  // omega_rel = omega_i - omega_j [1/T]; normal_force [F]; r_eff = R* [L]; dt [T].
+  [[nodiscard]] static constexpr Result evaluate(const Params& p, State s, double omega_rel,
+                                                 double normal_force, double r_eff,
+                                                 double dt) noexcept {
+    const double lever = p.lever(r_eff);
+    const CappedSpring c =
+        capped_increment(s.moment, -p.k_rolling * omega_rel * dt, p.friction * normal_force);
+    // Torque spring L m_c with stiffness K^m L: its energy is L m_c^2 / (2 K^m).
+    return {lever * c.value, {c.value}, 0.5 * lever * c.excess_sq / p.k_rolling};
+  }
+
+  [[nodiscard]] static constexpr double stored_energy(const Params& p, State s,
+                                                      double r_eff) noexcept {
+    return 0.5 * p.lever(r_eff) * s.moment * s.moment / p.k_rolling;
+  }
+};
+
+// No rolling resistance (K^m = 0): no state, no code in the contact loop.
+struct NoRolling {
+  static constexpr bool enabled = false;
+  struct Params {
+    [[nodiscard]] std::string validate() const { return {}; }
+  };
+  struct State {};
+};
+
+}  // namespace vdem

@@ -1,0 +1,6 @@
+// vdem — library version, set by CMake.
+#pragma once
+
+namespace vdem {
+[[nodiscard]] const char* version() noexcept;
+}

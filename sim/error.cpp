@@ -1,0 +1,13 @@
+#include "error.hpp"
+
+namespace vdem {
+
+std::string input_error(const std::string& file, const std::string& key, const std::string& value,
+                        const std::string& expected) {
+  std::string s = file.empty() ? std::string() : file + ": ";
+  if (!key.empty()) s += key + " = ";
+  s += value + " is invalid: expected " + expected;
+  return s;
+}
+
+}  // namespace vdem

@@ -1,0 +1,19 @@
+// vdem — the simulation layer's error: one clear sentence naming the file, the key or line, the
+// value and what was expected. The command line prints it and exits non-zero.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+namespace vdem {
+
+class Error : public std::runtime_error {
+ public:
+  explicit Error(const std::string& what) : std::runtime_error(what) {}
+};
+
+// "FILE: KEY = VALUE is invalid: expected EXPECTED" (file or key may be empty).
+[[nodiscard]] std::string input_error(const std::string& file, const std::string& key,
+                                      const std::string& value, const std::string& expected);
+
+}  // namespace vdem
