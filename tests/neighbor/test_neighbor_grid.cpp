@@ -1,0 +1,477 @@
+// Tests of kernels/neighbor_grid.hpp against independent brute-force O(N^2) searches.
+#include <gtest/gtest.h>
+#include <rapidcheck/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <map>
+#include <numeric>
+#include <random>
+#include <set>
+#include <utility>
+#include <vector>
+
+#include "kernels/neighbor_grid.hpp"
+
+namespace vdem {
+namespace {
+
+using PairSet = std::vector<std::pair<std::uint32_t, std::uint32_t>>;
+
+struct Disks {
+  std::vector<double> x, y, r;  // [L]
+  Box box{};
+  [[nodiscard]] std::size_t size() const { return x.size(); }
+};
+
+// Random polydisperse disks: radii uniform in [r_min, ratio * r_min], centres uniform in a square
+// sized for an area fraction `phi` (overlaps allowed), domain Box a random margin larger.
+Disks random_disks(std::uint64_t seed, std::size_t n, double ratio, double phi) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0, 1);
+  const double r_min = 0.0333;
+  Disks d;
+  double area = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    d.r.push_back(r_min * (1 + (ratio - 1) * u(rng)));
+    area += M_PI * d.r.back() * d.r.back();
+  }
+  const double side = std::max(1e-3, std::sqrt(area / phi));
+  for (std::size_t i = 0; i < n; ++i) {
+    d.x.push_back(side * u(rng));
+    d.y.push_back(side * u(rng));
+  }
+  d.box = {-side * u(rng), -side * u(rng), side * (1 + u(rng)), side * (1 + 3 * u(rng))};
+  return d;
+}
+
+double gap2(const Disks& d, std::size_t i, std::size_t j) {
+  const double dx = d.x[i] - d.x[j], dy = d.y[i] - d.y[j];
+  return dx * dx + dy * dy;
+}
+
+// In contact: overlap R_i + R_j - |x_i - x_j| > 0 (SPEC §1).
+bool overlapping(const Disks& d, std::size_t i, std::size_t j) {
+  return std::sqrt(gap2(d, i, j)) < d.r[i] + d.r[j];
+}
+
+PairSet brute_overlaps(const Disks& d) {
+  PairSet out;
+  for (std::size_t i = 0; i < d.size(); ++i)
+    for (std::size_t j = i + 1; j < d.size(); ++j)
+      if (overlapping(d, i, j)) out.emplace_back(i, j);
+  return out;
+}
+
+PairSet overlaps_among(const Disks& d, std::span<const PairIndex> candidates) {
+  PairSet out;
+  for (const auto& p : candidates)
+    if (overlapping(d, p.i, p.j)) out.emplace_back(p.i, p.j);
+  return out;
+}
+
+PairSet as_set(std::span<const PairIndex> pairs) {
+  PairSet out;
+  for (const auto& p : pairs) out.emplace_back(p.i, p.j);
+  return out;
+}
+
+// Candidate list against the stated criterion |x_i - x_j| < R_i + R_j + skin, evaluated
+// independently; pairs within a relative 1e-12 of the cutoff may go either way (rounding).
+void expect_candidates_match_brute_force(const Disks& d, double skin,
+                                         std::span<const PairIndex> pairs) {
+  const PairSet got = as_set(pairs);
+  RC_ASSERT(std::is_sorted(got.begin(), got.end()));
+  RC_ASSERT(std::adjacent_find(got.begin(), got.end()) == got.end());
+  for (const auto& [i, j] : got) RC_ASSERT(i < j);
+  std::size_t in = 0;
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    for (std::size_t j = i + 1; j < d.size(); ++j) {
+      const double dist = std::sqrt(gap2(d, i, j)), cut = d.r[i] + d.r[j] + skin;
+      const bool listed =
+          std::binary_search(got.begin(), got.end(), std::pair<std::uint32_t, std::uint32_t>(i, j));
+      if (dist < cut * (1 - 1e-12)) {
+        RC_ASSERT(listed);
+        ++in;
+      } else if (dist > cut * (1 + 1e-12)) {
+        RC_ASSERT(!listed);
+      } else {
+        in += listed ? 1 : 0;
+      }
+    }
+  }
+  RC_ASSERT(in == got.size());
+}
+
+// --- properties --------------------------------------------------------------------------
+
+RC_GTEST_PROP(NeighborGrid, OverlapsAndCandidatesEqualBruteForce, ()) {
+  // Mostly small sets (shrinking stays readable), a few up to 5000.
+  const auto n =
+      static_cast<std::size_t>(*rc::gen::weightedOneOf<int>({{10, rc::gen::inRange(0, 20)},
+                                                             {8, rc::gen::inRange(0, 300)},
+                                                             {3, rc::gen::inRange(300, 1500)},
+                                                             {1, rc::gen::inRange(1500, 5001)}}));
+  const double ratio = *rc::gen::inRange(100, 1001) / 100.0;  // R_max / R_min in [1, 10]
+  const double phi = *rc::gen::inRange(5, 150) / 100.0;       // area fraction, overlaps allowed
+  const double skin = 0.0333 * *rc::gen::inRange(1, 200) / 100.0;  // [L]
+  const auto seed = *rc::gen::arbitrary<std::uint64_t>();
+  const Disks d = random_disks(seed, n, ratio, phi);
+  VerletNeighbors nb(skin);
+  const auto res = nb.build(d.x, d.y, d.r, d.box);
+  RC_ASSERT(res.ok);
+  RC_ASSERT(overlaps_among(d, nb.pairs()) == brute_overlaps(d));
+  expect_candidates_match_brute_force(d, skin, nb.pairs());
+  RC_TAG(n < 20 ? "n<20" : n < 300 ? "n<300" : n < 1500 ? "n<1500" : "n<=5000");
+}
+
+// Random motions between rebuilds, each particle travelling less than skin/2 in total along a
+// drift towards a common point (so new contacts form): every contact at every step is a
+// candidate, and needs_rebuild stays false.
+RC_GTEST_PROP(NeighborGrid, CandidatesCoverEveryContactBetweenRebuilds, ()) {
+  const auto n = static_cast<std::size_t>(*rc::gen::inRange(2, 400));
+  const double ratio = *rc::gen::inRange(100, 1001) / 100.0;
+  const double skin = 0.0333 * *rc::gen::inRange(5, 200) / 100.0;
+  const int steps = *rc::gen::inRange(1, 20);
+  const auto seed = *rc::gen::arbitrary<std::uint64_t>();
+  Disks d = random_disks(seed, n, ratio, 0.6);
+  // The domain must hold the moved centres too.
+  d.box = {d.box.xmin - skin, d.box.ymin - skin, d.box.xmax + skin, d.box.ymax + skin};
+  VerletNeighbors nb(skin);
+  RC_ASSERT(nb.build(d.x, d.y, d.r, d.box).ok);
+  const PairSet cand = as_set(nb.pairs());
+  const PairSet initial = brute_overlaps(d);
+  std::mt19937_64 rng(seed ^ 0x9e3779b97f4a7c15ULL);
+  std::uniform_real_distribution<double> u(0, 1);
+  const double cx = d.x[0], cy = d.y[0];
+  const double per_step = 0.4999 * skin / steps;  // [L] path length per step, total < skin/2
+  std::size_t new_contacts = 0;
+  for (int s = 0; s < steps; ++s) {
+    for (std::size_t i = 0; i < n; ++i) {
+      double ex = cx - d.x[i] + (u(rng) - 0.5) * 0.1, ey = cy - d.y[i] + (u(rng) - 0.5) * 0.1;
+      const double len = std::hypot(ex, ey);
+      if (len == 0) continue;
+      const double step = per_step * u(rng);
+      d.x[i] += step * ex / len;
+      d.y[i] += step * ey / len;
+    }
+    RC_ASSERT(!nb.needs_rebuild(d.x, d.y));
+    for (const auto& p : brute_overlaps(d)) {
+      RC_ASSERT(std::binary_search(cand.begin(), cand.end(), p));
+      new_contacts += std::binary_search(initial.begin(), initial.end(), p) ? 0 : 1;
+    }
+  }
+  RC_TAG(new_contacts > 0 ? "new contacts formed" : "no new contact");
+}
+
+struct History {
+  std::uint64_t key = std::numeric_limits<std::uint64_t>::max();  // "new contact"
+  double spring = 0;
+};
+
+std::uint64_t key_of(std::uint64_t a, std::uint64_t b) {
+  return (std::min(a, b) << 32) | std::max(a, b);
+}
+
+// History keyed by particle identity survives a rebuild with a reorder (spatial or random):
+// every new pair whose two particles were an old pair gets exactly that pair's history, every
+// other new pair gets History{}.
+RC_GTEST_PROP(NeighborGrid, HistoryFollowsParticleIdentityThroughReorder, ()) {
+  const auto n = static_cast<std::size_t>(*rc::gen::inRange(0, 600));
+  const double skin = 0.0333 * *rc::gen::inRange(5, 200) / 100.0;
+  const bool shuffle = *rc::gen::arbitrary<bool>();
+  const auto seed = *rc::gen::arbitrary<std::uint64_t>();
+  Disks d = random_disks(seed, n, *rc::gen::inRange(100, 1001) / 100.0, 0.7);
+  std::vector<std::uint64_t> id(n);
+  std::iota(id.begin(), id.end(), 0);
+  VerletNeighbors nb(skin);
+  RC_ASSERT(nb.build(d.x, d.y, d.r, d.box).ok);
+  const std::vector<PairIndex> old_pairs(nb.pairs().begin(), nb.pairs().end());
+  std::vector<History> old_hist;
+  std::map<std::uint64_t, History> by_identity;
+  for (std::size_t k = 0; k < old_pairs.size(); ++k) {
+    const History h{key_of(id[old_pairs[k].i], id[old_pairs[k].j]), 1.0 + static_cast<double>(k)};
+    old_hist.push_back(h);
+    by_identity[h.key] = h;
+  }
+  // Move everyone (beyond the skin, so pairs appear and vanish), then reorder and rebuild.
+  std::mt19937_64 rng(seed + 1);
+  std::normal_distribution<double> g(0, skin);
+  for (std::size_t i = 0; i < n; ++i) {
+    d.x[i] = std::clamp(d.x[i] + g(rng), d.box.xmin, d.box.xmax);
+    d.y[i] = std::clamp(d.y[i] + g(rng), d.box.ymin, d.box.ymax);
+  }
+  std::vector<std::uint32_t> order;
+  if (shuffle) {
+    order.resize(n);
+    std::iota(order.begin(), order.end(), 0u);
+    std::shuffle(order.begin(), order.end(), rng);
+  } else {
+    order = spatial_order(d.x, d.y, d.box, 0.1);
+  }
+  std::vector<double> sd;
+  std::vector<std::uint64_t> su;
+  apply_order(order, d.x, sd);
+  apply_order(order, d.y, sd);
+  apply_order(order, d.r, sd);
+  apply_order(order, id, su);
+  RC_ASSERT(nb.build(d.x, d.y, d.r, d.box).ok);
+  std::vector<History> new_hist(nb.pairs().size(), History{0, -1.0});
+  carry_history<History>(old_pairs, old_hist, nb.pairs(), new_hist, order);
+  std::size_t carried = 0;
+  for (std::size_t m = 0; m < nb.pairs().size(); ++m) {
+    const auto key = key_of(id[nb.pairs()[m].i], id[nb.pairs()[m].j]);
+    const auto it = by_identity.find(key);
+    if (it != by_identity.end()) {
+      RC_ASSERT(new_hist[m].key == key);
+      RC_ASSERT(new_hist[m].spring == it->second.spring);
+      ++carried;
+    } else {
+      RC_ASSERT(new_hist[m].key == History{}.key);
+      RC_ASSERT(new_hist[m].spring == 0.0);
+    }
+  }
+  RC_TAG(carried > 0 ? "history carried" : "nothing carried");
+}
+
+// --- examples and edge cases -------------------------------------------------------------
+
+TEST(NeighborGrid, LargeSetsEqualBruteForce) {
+  for (const auto& [n, ratio] :
+       {std::pair<std::size_t, double>{2000, 10.0}, {5000, 1.5}, {5000, 10.0}}) {
+    const Disks d = random_disks(n * 7 + 3, n, ratio, 0.9);
+    VerletNeighbors nb(0.01);
+    ASSERT_TRUE(nb.build(d.x, d.y, d.r, d.box).ok);
+    const PairSet brute = brute_overlaps(d);
+    EXPECT_GT(brute.size(), n / 2);  // dense enough to test something
+    EXPECT_EQ(overlaps_among(d, nb.pairs()), brute) << "n = " << n;
+  }
+}
+
+TEST(NeighborGrid, ZeroAndOneParticle) {
+  VerletNeighbors nb(0.1);
+  EXPECT_TRUE(nb.needs_rebuild({}, {}));  // before the first build
+  const std::vector<double> none;
+  const Box box{0, 0, 1, 1};
+  auto res = nb.build(none, none, none, box);
+  EXPECT_TRUE(res.ok);
+  EXPECT_EQ(nb.pairs().size(), 0u);
+  EXPECT_FALSE(nb.needs_rebuild(none, none));
+  EXPECT_EQ(nb.builds(), 1u);
+  const std::vector<double> x{0.5}, y{0.5}, r{0.2};
+  res = nb.build(x, y, r, box);
+  EXPECT_TRUE(res.ok);
+  EXPECT_EQ(nb.pairs().size(), 0u);
+  EXPECT_EQ(nb.builds(), 2u);
+  EXPECT_TRUE(nb.needs_rebuild(none, none));  // particle count changed
+}
+
+TEST(NeighborGrid, AllParticlesInOneCell) {
+  // Radius 1 in a 0.01-wide box: one cell, every pair is a candidate: 20 * 19 / 2 = 190.
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0, 0.01);
+  std::vector<double> x, y, r(20, 1.0);
+  for (int i = 0; i < 20; ++i) {
+    x.push_back(u(rng));
+    y.push_back(u(rng));
+  }
+  VerletNeighbors nb(0.1);
+  ASSERT_TRUE(nb.build(x, y, r, {0, 0, 0.01, 0.01}).ok);
+  EXPECT_EQ(nb.cells_x(), 1u);
+  EXPECT_EQ(nb.cells_y(), 1u);
+  ASSERT_EQ(nb.pairs().size(), 190u);
+  std::size_t k = 0;
+  for (std::uint32_t i = 0; i < 20; ++i)
+    for (std::uint32_t j = i + 1; j < 20; ++j, ++k) EXPECT_EQ(nb.pairs()[k], (PairIndex{i, j}));
+}
+
+TEST(NeighborGrid, ExactlyTouchingIsACandidateButNotAContact) {
+  // |x_0 - x_1| = 1 = R_0 + R_1 exactly: overlap 0 (not in contact, SPEC §1), but a candidate.
+  const std::vector<double> x{2.0, 3.0, 4.75}, y{1.0, 1.0, 1.0}, r{0.5, 0.5, 0.5};
+  VerletNeighbors nb(0.25);
+  ASSERT_TRUE(nb.build(x, y, r, {0, 0, 8, 2}).ok);
+  // Pair (1, 2) sits at 1.75 > 1.25 = R + R + skin, so it is not listed.
+  ASSERT_EQ(nb.pairs().size(), 1u);
+  EXPECT_EQ(nb.pairs()[0], (PairIndex{0, 1}));
+  EXPECT_EQ(0.5 + 0.5 - std::abs(x[1] - x[0]), 0.0);
+}
+
+TEST(NeighborGrid, AtExactlyTheCutoffIsNotACandidate) {
+  // |x_0 - x_1| = 1.25 = R_0 + R_1 + skin exactly (all binary fractions): strictly "<", so out.
+  const std::vector<double> x{1.0, 2.25}, y{1.0, 1.0}, r{0.5, 0.5};
+  VerletNeighbors nb(0.25);
+  ASSERT_TRUE(nb.build(x, y, r, {0, 0, 4, 2}).ok);
+  EXPECT_EQ(nb.pairs().size(), 0u);
+  // Both move skin/2 towards each other: they touch (overlap exactly 0, still no contact) and
+  // the list is still declared valid, which is the guarantee the skin/2 rule rests on.
+  const std::vector<double> x2{1.125, 2.125};
+  EXPECT_FALSE(nb.needs_rebuild(x2, y));
+  EXPECT_EQ(0.5 + 0.5 - (x2[1] - x2[0]), 0.0);
+}
+
+TEST(NeighborGrid, ParticlesOnCellBoundariesAndDomainEdges) {
+  // A lattice whose points fall on cell boundaries (and on the domain's edges) with spacing
+  // below the cutoff across every boundary; compare with brute force.
+  const double skin = 0.125, rad = 0.25;  // cutoff 0.625 >= spacing 0.5; cells 0.625+ wide
+  VerletNeighbors nb(skin);
+  Disks d;
+  d.box = {0, 0, 5, 2.5};
+  {  // find the grid's cell width along x to place points exactly on its boundaries
+    const std::vector<double> x{0}, y{0}, r{rad};
+    ASSERT_TRUE(nb.build(x, y, r, d.box).ok);
+  }
+  const double wx = 5.0 / static_cast<double>(nb.cells_x());
+  const double wy = 2.5 / static_cast<double>(nb.cells_y());
+  for (std::size_t a = 0; a <= nb.cells_x(); ++a) {
+    for (std::size_t b = 0; b <= nb.cells_y(); ++b) {
+      for (const double off : {0.0, 0.3125}) {  // on the boundary, and 0.3125 beyond it
+        const double px = std::min(5.0, static_cast<double>(a) * wx + off);
+        const double py = std::min(2.5, static_cast<double>(b) * wy);
+        d.x.push_back(px);
+        d.y.push_back(py);
+        d.r.push_back(rad);
+      }
+    }
+  }
+  d.x.push_back(5.0);  // exactly on the far corner
+  d.y.push_back(2.5);
+  d.r.push_back(rad);
+  ASSERT_TRUE(nb.build(d.x, d.y, d.r, d.box).ok);
+  EXPECT_EQ(overlaps_among(d, nb.pairs()), brute_overlaps(d));
+  PairSet brute_cand;
+  for (std::size_t i = 0; i < d.size(); ++i)
+    for (std::size_t j = i + 1; j < d.size(); ++j)
+      if (std::sqrt(gap2(d, i, j)) < 2 * rad + skin) brute_cand.emplace_back(i, j);
+  EXPECT_EQ(as_set(nb.pairs()), brute_cand);
+  EXPECT_GT(brute_cand.size(), d.size());
+}
+
+TEST(NeighborGrid, ParticleOutsideTheDomainIsReportedByIndex) {
+  std::vector<double> x{0.5, 1.0, 0.2, 0.7}, y{0.5, 0.5, 0.5, 0.5}, r(4, 0.1);
+  const Box box{0, 0, 1, 1};
+  VerletNeighbors nb(0.05);
+  EXPECT_TRUE(nb.build(x, y, r, box).ok);  // x = 1.0 = xmax is inside (closed box)
+  x[3] = std::nextafter(1.0, 2.0);
+  x[2] = -0.0;  // -0 == xmin: inside
+  auto res = nb.build(x, y, r, box);
+  EXPECT_FALSE(res.ok);
+  EXPECT_EQ(res.particle, 3u);
+  EXPECT_EQ(res.error, NeighborError::outside_domain);
+  EXPECT_EQ(nb.pairs().size(), 0u);
+  EXPECT_TRUE(nb.needs_rebuild(x, y));
+  EXPECT_EQ(nb.builds(), 1u);
+  y[1] = std::numeric_limits<double>::quiet_NaN();
+  res = nb.build(x, y, r, box);
+  EXPECT_FALSE(res.ok);
+  EXPECT_EQ(res.particle, 1u);  // the first offending index
+  EXPECT_EQ(res.error, NeighborError::non_finite_position);
+  y[1] = 0.5;
+  x[3] = 0.7;
+  r[2] = -0.1;
+  res = nb.build(x, y, r, box);
+  EXPECT_EQ(res.particle, 2u);
+  EXPECT_EQ(res.error, NeighborError::bad_radius);
+  r[2] = 0.1;
+  res = nb.build(x, y, r, {0, 0, -1, 1});
+  EXPECT_EQ(res.error, NeighborError::bad_domain);
+  EXPECT_EQ(res.particle, NeighborBuildResult::no_particle);
+}
+
+TEST(NeighborGrid, NeedsRebuildAtExactlySkinHalf) {
+  // skin = 0.5: skin/2 = 0.25, binary-exact, so "exceeds" is tested at the boundary itself.
+  VerletNeighbors nb(0.5);
+  EXPECT_DOUBLE_EQ(nb.skin(), 0.5);
+  std::vector<double> x{1.0, 3.0}, y{1.0, 1.0}, r{0.1, 0.1};
+  const Box box{0, 0, 4, 4};
+  ASSERT_TRUE(nb.build(x, y, r, box).ok);
+  EXPECT_FALSE(nb.needs_rebuild(x, y));
+  x[1] = 3.25;  // exactly skin/2
+  EXPECT_FALSE(nb.needs_rebuild(x, y));
+  x[1] = std::nextafter(3.25, 4.0);
+  EXPECT_TRUE(nb.needs_rebuild(x, y));
+  x[1] = 3.0;
+  y[0] = 1.0 - 0.25;  // along y, and negative direction
+  EXPECT_FALSE(nb.needs_rebuild(x, y));
+  y[0] = 1.0 - 0.125;
+  EXPECT_FALSE(nb.needs_rebuild(x, y, 0.125));  // 0.125 + 0.125 = skin/2: not exceeded
+  EXPECT_TRUE(nb.needs_rebuild(x, y, std::nextafter(0.125, 1.0)));
+  EXPECT_TRUE(nb.needs_rebuild(x, y, 0.3));  // extra alone exceeds
+  x[0] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_TRUE(nb.needs_rebuild(x, y));
+}
+
+TEST(NeighborGrid, SkinMustBePositive) {
+  EXPECT_THROW(VerletNeighbors(0.0), std::invalid_argument);
+  EXPECT_THROW(VerletNeighbors(-1.0), std::invalid_argument);
+  EXPECT_THROW(VerletNeighbors(std::numeric_limits<double>::quiet_NaN()), std::invalid_argument);
+}
+
+TEST(SpatialOrder, CellMajorRowByRow) {
+  // Cells of 1 x 1 over [0,4]^2: the order visits cell rows bottom to top, cells left to right,
+  // and keeps ascending index inside a cell.
+  const std::vector<double> x{3.5, 0.5, 1.5, 0.2, 3.9, 1.0}, y{0.1, 3.5, 0.5, 0.9, 0.2, 0.0};
+  const auto order = spatial_order(x, y, {0, 0, 4, 4}, 1.0);
+  // cells (col,row): 0:(3,0) 1:(0,3) 2:(1,0) 3:(0,0) 4:(3,0) 5:(1,0)
+  const std::vector<std::uint32_t> expected{3, 2, 5, 0, 4, 1};
+  EXPECT_EQ(order, expected);
+}
+
+TEST(SpatialOrder, IsAPermutationAndGroupsByCell) {
+  const Disks d = random_disks(11, 3000, 1.5, 0.8);
+  const auto order = spatial_order(d.x, d.y, d.box, 0.1);
+  std::vector<std::uint32_t> sorted = order;
+  std::sort(sorted.begin(), sorted.end());
+  for (std::uint32_t k = 0; k < sorted.size(); ++k) ASSERT_EQ(sorted[k], k);
+  // Consecutive particles in the new order are mostly near each other: the mean distance
+  // between neighbours in memory is far below that of the random input order.
+  double before = 0, after = 0;
+  for (std::size_t k = 1; k < order.size(); ++k) {
+    before += std::hypot(d.x[k] - d.x[k - 1], d.y[k] - d.y[k - 1]);
+    after += std::hypot(d.x[order[k]] - d.x[order[k - 1]], d.y[order[k]] - d.y[order[k - 1]]);
+  }
+  EXPECT_LT(after, 0.2 * before);
+}
+
+TEST(ApplyOrder, GathersByOrder) {
+  std::vector<int> data{10, 11, 12, 13}, scratch;
+  const std::vector<std::uint32_t> order{2, 0, 3, 1};
+  apply_order<int>(order, data, scratch);
+  EXPECT_EQ(data, (std::vector<int>{12, 10, 13, 11}));
+  const auto inv = inverse_order(order);
+  EXPECT_EQ(inv, (std::vector<std::uint32_t>{1, 3, 0, 2}));
+}
+
+TEST(CarryHistory, ReversedPairAfterReorder) {
+  // Old pairs (0,1) h=7 and (1,2) h=9; reverse the particles: new k holds old 2 - k. The new pair
+  // (0,1) is old particles {2,1} -> 9; new (1,2) is {1,0} -> 7; new (0,2) is {2,0} -> new, 0.
+  const std::vector<PairIndex> old_pairs{{0, 1}, {1, 2}};
+  const std::vector<int> old_hist{7, 9};
+  const std::vector<PairIndex> new_pairs{{0, 1}, {0, 2}, {1, 2}};
+  std::vector<int> new_hist(3, -1);
+  const std::vector<std::uint32_t> old_of_new{2, 1, 0};
+  carry_history<int>(old_pairs, old_hist, new_pairs, new_hist, old_of_new);
+  EXPECT_EQ(new_hist, (std::vector<int>{9, 0, 7}));
+  // Identity: unchanged pairs keep theirs.
+  const std::vector<std::uint32_t> id{0, 1, 2};
+  carry_history<int>(old_pairs, old_hist, new_pairs, new_hist, id);
+  EXPECT_EQ(new_hist, (std::vector<int>{7, 0, 9}));
+}
+
+TEST(WallCandidates, RectangleAndLine) {
+  // Punch [1,2] x [1,2]; margin 0.1. Distances from centres to the rectangle: 0 (inside),
+  // 0.25 (left face), hypot(0.1, 0.1) = 0.1414 (corner), 0.5.
+  const std::vector<double> x{1.5, 0.75, 2.1, 1.5}, y{1.5, 1.5, 2.1, 2.5}, r{0.1, 0.2, 0.05, 0.3};
+  std::vector<std::uint32_t> out;
+  particles_near_rect(x, y, r, {1, 1, 2, 2}, 0.1, out);
+  // cut = r + 0.1: 0.2 > 0 yes; 0.3 > 0.25 yes; 0.15 > 0.1414 yes; 0.4 < 0.5 no.
+  EXPECT_EQ(out, (std::vector<std::uint32_t>{0, 1, 2}));
+  out.clear();
+  // Bottom wall y = 1.55, normal +y: signed distances -0.05, -0.05, 0.55, 0.95.
+  particles_near_line(x, y, r, 0, 1.55, 0, 1, 0.1, out);
+  EXPECT_EQ(out, (std::vector<std::uint32_t>{0, 1}));
+}
+
+}  // namespace
+}  // namespace vdem
