@@ -1,0 +1,501 @@
+// Round trips and failure modes of the HDF5 writer/reader, the packing file and the XDMF sidecar.
+#include "sim/h5io.hpp"
+
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace fs = std::filesystem;
+using vdem::Error;
+namespace h5 = vdem::h5;
+
+namespace {
+
+// A fresh folder per test, removed afterwards.
+class H5io : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() /
+           ("vdem_h5io_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    std::error_code ec;
+    fs::permissions(dir_, fs::perms::owner_all, ec);
+    fs::remove_all(dir_, ec);
+  }
+  [[nodiscard]] std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  fs::path dir_;
+};
+
+// Expects fn to throw vdem::Error whose message contains every fragment.
+template <class Fn>
+void expect_error(Fn&& fn, const std::vector<std::string>& fragments) {
+  try {
+    fn();
+    ADD_FAILURE() << "expected vdem::Error";
+  } catch (const Error& e) {
+    const std::string msg = e.what();
+    for (const auto& f : fragments)
+      EXPECT_NE(msg.find(f), std::string::npos) << "message: " << msg << "\nmissing: " << f;
+  }
+}
+
+std::string slurp(const std::string& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+}  // namespace
+
+TEST_F(H5io, FixedDatasetsAndAttributesRoundTrip) {
+  const std::string p = path("a.h5");
+  {
+    auto f = h5::File::create(p);
+    const std::vector<double> xy{0.5, 1.5, -2.25, 3.0, 1e-300, -7.0};
+    f.write("/particles/disks/position0", xy, {3, 2}, "in");
+    const std::vector<std::int64_t> ids{7, -3, 1LL << 40};
+    f.write("/particles/disks/id", ids, {3}, "1");
+    const std::vector<double> one{42.0};
+    f.write("/scalar", one, {}, "lbf");
+    const std::vector<double> none;
+    f.write("/empty", none, {0}, "in");
+    f.attribute("/parameters", "dt", 1.843e-5);
+    f.attribute("/parameters", "steps", std::int64_t{54259});
+    f.attribute("/parameters", "seven", 7);
+    f.attribute("/parameters", "case", "Km=50");
+    f.attribute("/parameters", "empty_text", "");
+    f.attribute("/parameters", "case", "Km=300");  // replaced, not duplicated
+    f.attribute("/parameters/particles/disks/id", "note", "on a dataset");
+    f.attribute("/particles/disks/id", "note", "on a dataset");
+    const std::vector<double> ks{0, 50, 300, 1000};
+    f.attribute("/parameters", "km_values", std::span<const double>(ks));
+    f.attributes("/parameters", {{"a", 1.25}, {"b", std::int64_t{-4}}, {"c", std::string("x y")}});
+    h5::Geometry g{10, 0, 0, 1, 0.5, 5, 4.9};
+    f.geometry(g);
+    EXPECT_EQ(f.finish(), p);
+  }
+  auto r = h5::Reader::open(p);
+  auto xy = r.read("/particles/disks/position0");
+  EXPECT_EQ(xy.shape, (std::vector<std::size_t>{3, 2}));
+  EXPECT_EQ(xy.data, (std::vector<double>{0.5, 1.5, -2.25, 3.0, 1e-300, -7.0}));
+  EXPECT_EQ(xy.unit, "in");
+  auto ids = r.read_int("/particles/disks/id");
+  EXPECT_EQ(ids.data, (std::vector<std::int64_t>{7, -3, 1LL << 40}));
+  EXPECT_EQ(ids.unit, "1");
+  auto sc = r.read("/scalar");
+  EXPECT_TRUE(sc.shape.empty());
+  EXPECT_EQ(sc.data, std::vector<double>{42.0});
+  EXPECT_EQ(sc.unit, "lbf");
+  EXPECT_EQ(r.read("/empty").shape, std::vector<std::size_t>{0});
+  EXPECT_EQ(r.attribute_double("/parameters", "dt"), 1.843e-5);
+  EXPECT_EQ(r.attribute_int("/parameters", "steps"), 54259);
+  EXPECT_EQ(r.attribute_int("/parameters", "seven"), 7);
+  EXPECT_EQ(r.attribute_string("/parameters", "case"), "Km=300");
+  EXPECT_EQ(r.attribute_string("/parameters", "empty_text"), "");
+  EXPECT_EQ(r.attribute_string("/particles/disks/id", "note"), "on a dataset");
+  EXPECT_EQ(r.attribute_doubles("/parameters", "km_values"),
+            (std::vector<double>{0, 50, 300, 1000}));
+  auto all = r.attributes("/parameters");
+  EXPECT_EQ(std::get<double>(all.at("a")), 1.25);
+  EXPECT_EQ(std::get<std::int64_t>(all.at("b")), -4);
+  EXPECT_EQ(std::get<std::string>(all.at("c")), "x y");
+  EXPECT_EQ(all.count("km_values"), 0u);  // arrays are not scalars
+  EXPECT_EQ(r.attribute_ints("/h5md", "version"), (std::vector<std::int64_t>{1, 1}));
+  EXPECT_EQ(r.attribute_string("/h5md/creator", "name"), "vdem");
+  EXPECT_FALSE(r.attribute_string("/h5md/creator", "version").empty());
+  EXPECT_EQ(r.attribute_string("/", "status"), "complete");
+  auto gg = r.geometry();
+  EXPECT_EQ(gg.box_width, 10);
+  EXPECT_EQ(gg.punch_width, 1);
+  EXPECT_EQ(gg.punch_height, 0.5);
+  EXPECT_EQ(gg.punch_center_x, 5);
+  EXPECT_EQ(gg.punch_bottom_y0, 4.9);
+  EXPECT_TRUE(r.exists("/particles/disks"));
+  EXPECT_FALSE(r.exists("/particles/nothing/here"));
+}
+
+TEST_F(H5io, WriteChecksSizeAndRefusesSecondWrite) {
+  auto f = h5::File::create(path("b.h5"));
+  const std::vector<double> v{1, 2, 3};
+  expect_error(
+      [&] {
+        f.write("/x", v, {2, 2}, "in");
+      },
+      {"b.h5.part", "'/x'", "3 values", "[2, 2]"});
+  f.write("/x", v, {3}, "in");
+  expect_error([&] { f.write("/x", v, {3}, "in"); }, {"'/x'", "already exists"});
+}
+
+TEST_F(H5io, AppendManyFramesAcrossChunks) {
+  const std::string p = path("series.h5");
+  const std::size_t n = 5000;  // 10000 values per frame: 3 frames per chunk
+  const int scalar_frames = 2500, snap_frames = 10;
+  {
+    auto f = h5::File::create(p);
+    for (int k = 0; k < scalar_frames; ++k)
+      f.append("/observables/load", 10 * k, 1e-3 * k, 0.5 * k * k, "lbf");
+    std::vector<double> frame(2 * n);
+    std::vector<std::int64_t> ids(n);
+    for (int k = 0; k < snap_frames; ++k) {
+      for (std::size_t i = 0; i < n; ++i) {
+        frame[2 * i] = 1000.0 * k + static_cast<double>(i);
+        frame[2 * i + 1] = -static_cast<double>(i) - 0.25 * k;
+        ids[i] = static_cast<std::int64_t>(n - i) + k;
+      }
+      f.append("/particles/disks/position", 100 * k + 3, 0.1 * k, frame, {n, 2}, "in");
+      f.append("/particles/disks/id", 100 * k + 3, 0.1 * k, ids, {n}, "1");
+    }
+    f.finish();
+  }
+  auto r = h5::Reader::open(p);
+  auto s = r.read_series("/observables/load");
+  ASSERT_EQ(s.step.size(), static_cast<std::size_t>(scalar_frames));
+  EXPECT_EQ(s.value.shape, std::vector<std::size_t>{static_cast<std::size_t>(scalar_frames)});
+  EXPECT_EQ(s.value.unit, "lbf");
+  for (int k = 0; k < scalar_frames; ++k) {
+    EXPECT_EQ(s.step[k], 10 * k);
+    EXPECT_EQ(s.time[k], 1e-3 * k);
+    EXPECT_EQ(s.value.data[k], 0.5 * k * k);
+  }
+  EXPECT_EQ(r.read("/observables/load/time").unit, "s");
+  EXPECT_EQ(r.read("/observables/load/step").unit, "1");
+  EXPECT_EQ(r.frames("/particles/disks/position"), static_cast<std::size_t>(snap_frames));
+  EXPECT_EQ(r.shape("/particles/disks/position/value"),
+            (std::vector<std::size_t>{static_cast<std::size_t>(snap_frames), n, 2}));
+  for (int k : {0, 4, 9}) {
+    auto fr = r.read_frame("/particles/disks/position", k);
+    EXPECT_EQ(fr.shape, (std::vector<std::size_t>{n, 2}));
+    EXPECT_EQ(fr.unit, "in");
+    EXPECT_EQ(fr.data[0], 1000.0 * k);
+    EXPECT_EQ(fr.data[2 * 4321 + 1], -4321.0 - 0.25 * k);
+  }
+  auto ids = r.read_int("/particles/disks/id/value");
+  EXPECT_TRUE(r.is_integer("/particles/disks/id/value"));
+  EXPECT_EQ(ids.data[7 * n + 10], static_cast<std::int64_t>(n - 10) + 7);
+  auto st = r.read_int("/particles/disks/position/step");
+  EXPECT_EQ(st.data.back(), 100 * (snap_frames - 1) + 3);
+  expect_error([&] { (void)r.read_frame("/particles/disks/position", 10); },
+               {"series.h5", "frame 10", "10 frames"});
+}
+
+TEST_F(H5io, AppendRejectsInconsistentFrames) {
+  auto f = h5::File::create(path("c.h5"));
+  const std::vector<double> v2{1, 2}, v3{1, 2, 3};
+  f.append("/particles/disks/omega", 1, 0.0, v2, {2}, "rad/s");
+  expect_error([&] { f.append("/particles/disks/omega", 2, 0.1, v3, {3}, "rad/s"); },
+               {"'/particles/disks/omega'", "[3]", "[2]"});
+  expect_error([&] { f.append("/particles/disks/omega", 2, 0.1, v2, {2}, "1/s"); },
+               {"unit '1/s'", "'rad/s'"});
+  expect_error([&] { f.append("/particles/disks/omega", 2, 0.1, v3, {2}, "rad/s"); },
+               {"3 values", "expected 2"});
+  expect_error([&] { f.append("/particles/disks/omega", 1, 0.1, v2, {2}, "rad/s"); },
+               {"step 1", "strictly increasing"});
+  expect_error([&] { f.append("/e", 1, 0.0, std::span<const double>(), {0}, "in"); },
+               {"'/e'", "empty"});
+  f.write("/fixed", v2, {2}, "in");
+  expect_error([&] { f.append("/fixed", 1, 0.0, 1.0, "in"); }, {"'/fixed'", "already exists"});
+}
+
+TEST_F(H5io, PartFileRenamedOnFinish) {
+  const std::string p = path("run.h5");
+  auto f = h5::File::create(p);
+  EXPECT_EQ(f.part_path(), p + ".part");
+  f.append("/observables/indentation", 0, 0.0, 0.0, "in");
+  f.flush();
+  EXPECT_TRUE(fs::exists(p + ".part"));
+  EXPECT_FALSE(fs::exists(p));
+  EXPECT_TRUE(f.is_open());
+  f.finish();
+  EXPECT_FALSE(f.is_open());
+  EXPECT_TRUE(fs::exists(p));
+  EXPECT_FALSE(fs::exists(p + ".part"));
+  expect_error([&] { f.flush(); }, {"after the file was closed"});
+}
+
+TEST_F(H5io, RefusesToOverwriteFinishedOrInterruptedRuns) {
+  const std::string p = path("done.h5");
+  {
+    auto f = h5::File::create(p);
+    f.attribute("/", "marker", 1.0);
+    f.finish();
+  }
+  expect_error([&] { (void)h5::File::create(p); }, {p, "already exists", "finished", "refusing"});
+  EXPECT_EQ(h5::Reader::open(p).attribute_double("/", "marker"), 1.0);  // untouched
+  {
+    auto f = h5::File::create(p, /*overwrite=*/true);
+    f.attribute("/", "marker", 2.0);
+    f.finish();
+  }
+  EXPECT_EQ(h5::Reader::open(p).attribute_double("/", "marker"), 2.0);
+
+  const std::string q = path("stopped.h5");
+  { auto f = h5::File::create(q); }  // destroyed unfinished
+  expect_error([&] { (void)h5::File::create(q); }, {q + ".part", "interrupted", "refusing"});
+}
+
+TEST_F(H5io, InterruptedFileKeepsEverythingAppended) {
+  const std::string p = path("cut.h5");
+  const int frames = 1500;  // one full chunk on disk, the rest still buffered at destruction
+  {
+    auto f = h5::File::create(p);
+    for (int k = 0; k < frames; ++k) f.append("/observables/load", k, 0.5 * k, 2.0 * k, "lbf");
+    std::vector<double> om{1.0, -1.0, 0.5};
+    f.append("/particles/disks/omega", 7, 0.01, om, {3}, "rad/s");
+  }  // no finish()
+  EXPECT_FALSE(fs::exists(p));
+  ASSERT_TRUE(fs::exists(p + ".part"));
+  auto r = h5::Reader::open(p + ".part");
+  EXPECT_EQ(r.attribute_string("/", "status"),
+            "interrupted: not finished (destroyed without finish())");
+  auto s = r.read_series("/observables/load");
+  ASSERT_EQ(s.value.data.size(), static_cast<std::size_t>(frames));
+  for (int k = 0; k < frames; ++k) EXPECT_EQ(s.value.data[k], 2.0 * k);
+  EXPECT_EQ(r.read("/particles/disks/omega/value").data, (std::vector<double>{1.0, -1.0, 0.5}));
+
+  const std::string q = path("sig.h5");
+  auto f = h5::File::create(q);
+  f.append("/observables/load", 1, 0.1, 3.5, "lbf");
+  EXPECT_EQ(f.interrupt("SIGINT at step 1"), q + ".part");
+  auto r2 = h5::Reader::open(q + ".part");
+  EXPECT_EQ(r2.attribute_string("/", "status"), "interrupted: SIGINT at step 1");
+  EXPECT_EQ(r2.read("/observables/load/value").data, std::vector<double>{3.5});
+}
+
+TEST_F(H5io, UnreadableFilesNameThemselves) {
+  expect_error([&] { (void)h5::Reader::open(path("missing.h5")); },
+               {"missing.h5", "does not exist"});
+  const std::string garbage = path("garbage.h5");
+  std::ofstream(garbage) << "this is not an HDF5 file, just text that goes on for a while\n";
+  expect_error([&] { (void)h5::Reader::open(garbage); }, {"garbage.h5", "not an HDF5 file"});
+  const std::string empty = path("empty.h5");
+  std::ofstream(empty).close();
+  expect_error([&] { (void)h5::Reader::open(empty); }, {"empty.h5", "not an HDF5 file"});
+  expect_error([&] { (void)h5::Reader::open(dir_.string()); }, {"not a regular file"});
+
+  const std::string whole = path("whole.h5");
+  {
+    auto f = h5::File::create(whole);
+    std::vector<double> big(20000, 1.0);
+    f.write("/big", big, {20000}, "in");
+    f.finish();
+  }
+  const std::string bytes = slurp(whole);
+  const std::string cut = path("cut.h5");
+  std::ofstream(cut, std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  expect_error([&] { (void)h5::Reader::open(cut); }, {"cut.h5", "truncated or damaged"});
+}
+
+TEST_F(H5io, MissingDatasetOrAttributeNamed) {
+  const std::string p = path("m.h5");
+  {
+    auto f = h5::File::create(p);
+    f.attribute("/parameters", "x", 1.0);
+    f.attribute("/parameters", "s", "text");
+    f.finish();
+  }
+  auto r = h5::Reader::open(p);
+  expect_error([&] { (void)r.read("/observables/load/value"); },
+               {"m.h5", "'/observables/load/value'", "no such dataset"});
+  expect_error([&] { (void)r.read("/parameters"); }, {"'/parameters'", "not a dataset"});
+  expect_error([&] { (void)r.attribute_double("/parameters", "y"); },
+               {"m.h5", "'/parameters'", "no attribute 'y'"});
+  expect_error([&] { (void)r.attribute_double("/parameters", "s"); }, {"'s'", "not a number"});
+  expect_error([&] { (void)r.attribute_string("/parameters", "x"); }, {"'x'", "not a string"});
+  expect_error([&] { (void)r.geometry(); }, {"'/geometry'", "does not exist"});
+}
+
+TEST_F(H5io, UnwritableFolderIsAClearError) {
+  expect_error([&] { (void)h5::File::create(path("no/such/folder/x.h5")); },
+               {"no/such/folder/x.h5", "does not exist"});
+  if (::geteuid() != 0) {  // root ignores permission bits; the next check covers root too
+    const fs::path ro = dir_ / "ro";
+    fs::create_directories(ro);
+    fs::permissions(ro, fs::perms::owner_read | fs::perms::owner_exec);
+    expect_error([&] { (void)h5::File::create((ro / "x.h5").string()); },
+                 {"ro/x.h5", "not writable"});
+  }
+  // procfs refuses new files for every user, root included.
+  expect_error([&] { (void)h5::File::create("/proc/self/vdem_test.h5"); },
+               {"/proc/self/vdem_test.h5"});
+}
+
+TEST_F(H5io, ContactsPerSnapshot) {
+  const std::string p = path("contacts.h5");
+  {
+    auto f = h5::File::create(p);
+    const std::vector<std::int64_t> i{0, 1}, j{1, 2};
+    const std::vector<double> fn{3.0, 4.0}, ft{-0.1, 0.2};
+    f.contacts(10, 0.1, 0.05, i, j, fn, ft);
+    f.contacts(20, 0.2, 0.10, {}, {}, {}, {});  // no contacts at all is valid
+    expect_error([&] { f.contacts(30, 0.3, 0.2, i, j, fn, std::span<const double>(ft).first(1)); },
+                 {"frame_2", "different lengths"});
+    f.finish();
+  }
+  auto r = h5::Reader::open(p);
+  EXPECT_EQ(r.children("/contacts"), (std::vector<std::string>{"frame_0", "frame_1"}));
+  EXPECT_EQ(r.read_int("/contacts/frame_0/j").data, (std::vector<std::int64_t>{1, 2}));
+  EXPECT_EQ(r.read("/contacts/frame_0/tangential_force").data, (std::vector<double>{-0.1, 0.2}));
+  EXPECT_EQ(r.read("/contacts/frame_0/normal_force").unit, "lbf");
+  EXPECT_EQ(r.attribute_int("/contacts/frame_1", "step"), 20);
+  EXPECT_EQ(r.attribute_double("/contacts/frame_0", "indentation"), 0.05);
+  EXPECT_EQ(r.read("/contacts/frame_1/i").shape, std::vector<std::size_t>{0});
+}
+
+TEST_F(H5io, PackingRoundTrip) {
+  h5::Packing p;
+  for (int k = 0; k < 50; ++k) {
+    p.x.push_back(0.1 * k);
+    p.y.push_back(std::sin(k));
+    p.radius.push_back(0.0333 + 0.0003 * k);
+    p.id.push_back(1000 - k);
+    p.omega.push_back(1e-6 * k);
+  }
+  p.attributes = {{"seed", std::int64_t{12345}},
+                  {"kinetic_final", 1.5e-9},
+                  {"criterion", std::string("max |v| < 1e-4 in/s")}};
+  const std::string path_ = path("bed.h5");
+  h5::write_packing(path_, p);
+  EXPECT_TRUE(fs::exists(path_));
+  auto q = h5::read_packing(path_);
+  EXPECT_EQ(q.x, p.x);
+  EXPECT_EQ(q.y, p.y);
+  EXPECT_EQ(q.radius, p.radius);
+  EXPECT_EQ(q.id, p.id);
+  EXPECT_EQ(q.omega, p.omega);
+  EXPECT_TRUE(q.vx.empty());
+  EXPECT_TRUE(q.rotation.empty());
+  EXPECT_EQ(q.attributes, p.attributes);
+  expect_error([&] { h5::write_packing(path_, p); }, {"bed.h5", "already exists"});
+
+  h5::Packing bad = p;
+  bad.id.pop_back();
+  expect_error([&] { h5::write_packing(path("bad.h5"), bad); }, {"bad.h5", "id has 49", "50"});
+}
+
+TEST_F(H5io, MalformedPackingsAreClearErrors) {
+  h5::Packing p;
+  p.x = {0, 1};
+  p.y = {0, 0};
+  p.radius = {0.04, 0.04};
+  p.id = {1, 2};
+  const std::string good = path("good.h5");
+  h5::write_packing(good, p);
+  const std::string bytes = slurp(good);
+  for (std::size_t keep : {std::size_t{0}, std::size_t{100}, bytes.size() / 2, bytes.size() - 1}) {
+    const std::string cut = path("cut" + std::to_string(keep) + ".h5");
+    std::ofstream(cut, std::ios::binary) << bytes.substr(0, keep);
+    expect_error([&] { (void)h5::read_packing(cut); }, {cut});
+  }
+  auto custom = [&](const std::string& name, auto&& fill) {
+    auto f = h5::File::create(path(name));
+    fill(f);
+    f.finish();
+    return path(name);
+  };
+  const std::vector<double> xy{0, 0, 1, 0}, r2{0.04, 0.04}, rneg{0.04, -0.01}, r3{1, 1, 1};
+  const std::vector<std::int64_t> ids{1, 2}, dup{3, 3};
+  auto neg = custom("neg.h5", [&](h5::File& f) {
+    f.write("/particles/disks/position", xy, {2, 2}, "in");
+    f.write("/particles/disks/radius", rneg, {2}, "in");
+    f.write("/particles/disks/id", ids, {2}, "1");
+  });
+  expect_error([&] { (void)h5::read_packing(neg); }, {"neg.h5", "/particles/disks/radius", "> 0"});
+  auto noid = custom("noid.h5", [&](h5::File& f) {
+    f.write("/particles/disks/position", xy, {2, 2}, "in");
+    f.write("/particles/disks/radius", r2, {2}, "in");
+  });
+  expect_error([&] { (void)h5::read_packing(noid); }, {"noid.h5", "/particles/disks/id"});
+  auto mism = custom("mism.h5", [&](h5::File& f) {
+    f.write("/particles/disks/position", xy, {2, 2}, "in");
+    f.write("/particles/disks/radius", r3, {3}, "in");
+    f.write("/particles/disks/id", ids, {2}, "1");
+  });
+  expect_error([&] { (void)h5::read_packing(mism); }, {"mism.h5", "radius", "[3]", "expected [2]"});
+  auto twice = custom("dup.h5", [&](h5::File& f) {
+    f.write("/particles/disks/position", xy, {2, 2}, "in");
+    f.write("/particles/disks/radius", r2, {2}, "in");
+    f.write("/particles/disks/id", dup, {2}, "1");
+  });
+  expect_error([&] { (void)h5::read_packing(twice); }, {"dup.h5", "appears twice"});
+  const std::vector<double> nan_xy{0, std::nan(""), 1, 0};
+  auto nan = custom("nan.h5", [&](h5::File& f) {
+    f.write("/particles/disks/position", nan_xy, {2, 2}, "in");
+    f.write("/particles/disks/radius", r2, {2}, "in");
+    f.write("/particles/disks/id", ids, {2}, "1");
+  });
+  expect_error([&] { (void)h5::read_packing(nan); }, {"nan.h5", "not finite"});
+  auto fltid = custom("fltid.h5", [&](h5::File& f) {
+    f.write("/particles/disks/position", xy, {2, 2}, "in");
+    f.write("/particles/disks/radius", r2, {2}, "in");
+    f.write("/particles/disks/id", r2, {2}, "1");
+  });
+  expect_error([&] { (void)h5::read_packing(fltid); },
+               {"fltid.h5", "/particles/disks/id", "integers"});
+  {
+    auto f = h5::File::create(path("unfinished.h5"));
+    f.write("/particles/disks/position", xy, {2, 2}, "in");
+  }
+  expect_error([&] { (void)h5::read_packing(path("unfinished.h5.part")); },
+               {"unfinished.h5.part", "not completed", "interrupted"});
+}
+
+TEST_F(H5io, XdmfReferencesEveryFrameByHyperslab) {
+  const std::string p = path("case.h5");
+  const std::size_t n = 4;
+  {
+    auto f = h5::File::create(p);
+    const std::vector<double> radius{0.04, 0.035, 0.05, 0.045};
+    f.write("/particles/disks/radius", radius, {n}, "in");
+    for (int k = 0; k < 3; ++k) {
+      std::vector<double> pos(2 * n, 0.1 * k), vel(2 * n, -1.0), om(n, 0.5 * k);
+      f.append("/particles/disks/position", 10 * k, 0.25 * k, pos, {n, 2}, "in");
+      f.append("/particles/disks/velocity", 10 * k, 0.25 * k, vel, {n, 2}, "in/s");
+      f.append("/particles/disks/omega", 10 * k, 0.25 * k, om, {n}, "rad/s");
+      f.append("/particles/disks/rotation", 10 * k, 0.25 * k, om, {n}, "rad");
+    }
+    f.finish();
+  }
+  fs::create_directories(dir_ / "view");
+  const std::string x = path("view/case.xdmf");
+  EXPECT_EQ(h5::write_xdmf(p, x), 3u);
+  const std::string text = slurp(x);
+  EXPECT_FALSE(fs::exists(x + ".part"));
+  auto count = [&](const std::string& re) {
+    const std::regex r(re);
+    return std::distance(std::sregex_iterator(text.begin(), text.end(), r), std::sregex_iterator());
+  };
+  EXPECT_EQ(count("<Grid Name=\"frame_"), 3);
+  EXPECT_EQ(count("CollectionType=\"Temporal\""), 1);
+  EXPECT_EQ(count("TopologyType=\"Polyvertex\" NumberOfElements=\"1\" NodesPerElement=\"4\""), 3);
+  EXPECT_EQ(count("<Time Value=\"0.5\"/>"), 1);
+  // Frame 2 of position: start (2,0,0), stride 1, count (1,4,2); file referenced relatively.
+  EXPECT_EQ(count("Format=\"XML\">2 0 0 1 1 1 1 4 2</DataItem>"), 2);  // position, velocity
+  EXPECT_EQ(count("Format=\"XML\">2 0 1 1 1 4</DataItem>"), 2);        // omega, rotation
+  EXPECT_EQ(count("\\.\\./case\\.h5:/particles/disks/position/value"), 3);
+  EXPECT_EQ(count("\\.\\./case\\.h5:/particles/disks/radius<"), 3);
+  EXPECT_EQ(count("Attribute Name=\"velocity\" AttributeType=\"Vector\""), 3);
+  EXPECT_EQ(count("Attribute Name=\"id\""), 0);  // not written, not referenced
+
+  const std::string nosnap = path("nosnap.h5");
+  {
+    auto f = h5::File::create(nosnap);
+    f.append("/observables/load", 0, 0.0, 1.0, "lbf");
+    f.finish();
+  }
+  expect_error([&] { (void)h5::write_xdmf(nosnap, path("n.xdmf")); },
+               {"nosnap.h5", "no snapshots"});
+}
