@@ -28,7 +28,9 @@ struct Scene {
   Box box{};
 };
 
-Scene packing(std::size_t n, bool shuffled = false) {
+enum class Order { lattice, cell, shuffled };
+
+Scene packing(std::size_t n, Order order_kind = Order::lattice) {
   std::mt19937_64 rng(42);
   std::uniform_real_distribution<double> u(0, 1);
   const double a = r_min + r_max;  // [in] lattice spacing
@@ -45,10 +47,14 @@ Scene packing(std::size_t n, bool shuffled = false) {
   }
   // A domain taller than the bed, as the punch scene's (the punch comes from above).
   s.box = {0, 0, a * (static_cast<double>(cols) + 1), 2 * dy * (static_cast<double>(rows) + 1)};
-  if (shuffled) {
+  if (order_kind != Order::lattice) {
     std::vector<std::uint32_t> order(n);
     std::iota(order.begin(), order.end(), 0u);
-    std::shuffle(order.begin(), order.end(), rng);
+    if (order_kind == Order::shuffled) {
+      std::shuffle(order.begin(), order.end(), rng);
+    } else {  // the build grid's own cell order, as a time loop keeps it
+      order = vdem::spatial_order(s.x, s.y, s.box, 2 * r_max + skin);
+    }
     std::vector<double> tmp;
     vdem::apply_order(order, s.x, tmp);
     vdem::apply_order(order, s.y, tmp);
@@ -64,9 +70,9 @@ void per_particle(benchmark::State& state, std::size_t n) {
                                                      benchmark::Counter::kInvert);
 }
 
-void BM_Build(benchmark::State& state, bool shuffled) {
+void BM_Build(benchmark::State& state, Order order_kind) {
   const auto n = static_cast<std::size_t>(state.range(0));
-  const Scene s = packing(n, shuffled);
+  const Scene s = packing(n, order_kind);
   VerletNeighbors nb(skin);
   nb.build(s.x, s.y, s.r, s.box);  // warm: buffers allocated and touched, as in a time loop
   for (auto _ : state) {
@@ -77,8 +83,11 @@ void BM_Build(benchmark::State& state, bool shuffled) {
   state.counters["pairs_per_particle"] =
       static_cast<double>(nb.pairs().size()) / static_cast<double>(n);
 }
-BENCHMARK_CAPTURE(BM_Build, cell_order, false)->RangeMultiplier(10)->Range(1000, 1000000);
-BENCHMARK_CAPTURE(BM_Build, shuffled, true)->RangeMultiplier(10)->Range(1000, 1000000);
+BENCHMARK_CAPTURE(BM_Build, cell_order, Order::cell)->RangeMultiplier(10)->Range(1000, 1000000);
+BENCHMARK_CAPTURE(BM_Build, lattice_order, Order::lattice)
+    ->RangeMultiplier(10)
+    ->Range(1000, 1000000);
+BENCHMARK_CAPTURE(BM_Build, shuffled, Order::shuffled)->RangeMultiplier(10)->Range(1000, 1000000);
 
 // The O(N^2) reference the grid replaces (same candidate criterion, pairs counted).
 void BM_BruteForce(benchmark::State& state) {
@@ -142,7 +151,7 @@ struct History {
 
 void BM_RebuildWithReorder(benchmark::State& state) {
   const auto n = static_cast<std::size_t>(state.range(0));
-  Scene s = packing(n, true);
+  Scene s = packing(n);
   std::array<std::vector<double>, 10> other;
   for (auto& v : other) v.assign(n, 1.0);
   std::vector<std::uint32_t> id(n), id_scratch;
@@ -153,7 +162,7 @@ void BM_RebuildWithReorder(benchmark::State& state) {
   std::vector<PairIndex> old_pairs(nb.pairs().begin(), nb.pairs().end());
   std::vector<History> hist(old_pairs.size()), new_hist;
   vdem::HistoryCarryScratch carry;
-  for (auto _ : state) {
+  const auto rebuild = [&] {
     const auto order = vdem::spatial_order(s.x, s.y, s.box, 2 * r_max + skin);
     vdem::apply_order(order, s.x, scratch);
     vdem::apply_order(order, s.y, scratch);
@@ -165,6 +174,12 @@ void BM_RebuildWithReorder(benchmark::State& state) {
     vdem::carry_history<History>(old_pairs, hist, nb.pairs(), new_hist, order, carry);
     old_pairs.assign(nb.pairs().begin(), nb.pairs().end());
     hist.swap(new_hist);
+  };
+  rebuild();  // warm: from lattice order into cell order, buffers allocated
+  // Steady state: the particles are already in cell order (as after a previous rebuild), so the
+  // build takes its in-cell-order path; the reorder still gathers all 13 arrays.
+  for (auto _ : state) {
+    rebuild();
     benchmark::ClobberMemory();
   }
   per_particle(state, n);

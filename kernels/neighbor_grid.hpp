@@ -86,15 +86,13 @@ struct GridShape {
 
 // Cells of width >= min_cell over `domain`, at most about max_cells of them (coarser cells are
 // always correct, only slower: this bounds memory for a huge box with few particles).
-// `slack` widens the cells by cell_slack (needed for the pair search, not for an ordering).
-inline GridShape make_grid(const Box& domain, double min_cell, double max_cells,
-                           bool slack = true) noexcept {
+inline GridShape make_grid(const Box& domain, double min_cell, double max_cells) noexcept {
   GridShape g;
   g.xmin = domain.xmin;
   g.ymin = domain.ymin;
   const double w = domain.xmax - domain.xmin;
   const double h = domain.ymax - domain.ymin;
-  const double cell = slack ? min_cell * (1 + cell_slack) : min_cell;
+  const double cell = min_cell * (1 + cell_slack);
   double nx = (cell > 0 && std::isfinite(w / cell)) ? std::max(1.0, std::floor(w / cell)) : 1.0;
   double ny = (cell > 0 && std::isfinite(h / cell)) ? std::max(1.0, std::floor(h / cell)) : 1.0;
   if (nx * ny > max_cells) {
@@ -173,46 +171,13 @@ class VerletNeighbors {
     cell_.resize(n);
     for (std::size_t i = 0; i < n; ++i) cell_[i] = g.cell_of(x[i], y[i]);
     detail::counting_sort(cell_, g.cells(), start_, order_);
-    sx_.resize(n);
-    sy_.resize(n);
-    sr_.resize(n);
-    for (std::size_t k = 0; k < n; ++k) {
-      const std::uint32_t p = order_[k];
-      sx_[k] = x[p];
-      sy_[k] = y[p];
-      sr_[k] = radius[p] + skin_;  // the skin is folded into one side of the cutoff
-    }
-
-    // Each i scans the 3 x 3 cells around it and keeps j > i: the output is then grouped by i
-    // in ascending order, and each distance is tested once (as with a half stencil).
     const std::size_t nxp = g.nxp();
-    std::size_t np = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const auto ii = static_cast<std::uint32_t>(i);
-      const double xi = x[i], yi = y[i], ri = radius[i];
-      const std::size_t c = cell_[i];
-      const std::size_t row_begin = np;
-      for (const std::size_t row : {c - nxp, c, c + nxp}) {
-        const std::uint32_t k0 = start_[row - 1], k1 = start_[row + 2];
-        if (pairs_.size() < np + (k1 - k0)) pairs_.resize(2 * (np + (k1 - k0)) + 64);
-        PairIndex* out = pairs_.data();
-        for (std::uint32_t k = k0; k < k1; ++k) {
-          const double dx = xi - sx_[k], dy = yi - sy_[k], cut = ri + sr_[k];
-          const std::uint32_t j = order_[k];
-          out[np] = {ii, j};
-          np += static_cast<std::size_t>((j > ii) & (dx * dx + dy * dy < cut * cut));
-        }
-      }
-      // Rows arrive in ascending cell order; j ascends within a cell but not across cells
-      // unless the particles are in cell order. Rows are short: insertion sort.
-      for (std::size_t a = row_begin + 1; a < np; ++a) {
-        const PairIndex v = pairs_[a];
-        std::size_t b = a;
-        for (; b > row_begin && pairs_[b - 1].j > v.j; --b) pairs_[b] = pairs_[b - 1];
-        pairs_[b] = v;
-      }
-    }
+    bool in_cell_order = true;
+    for (std::size_t k = 0; k < n && in_cell_order; ++k) in_cell_order = order_[k] == k;
+    const std::size_t np =
+        in_cell_order ? pairs_in_cell_order(x, y, radius, nxp) : pairs_any_order(x, y, radius, nxp);
     n_pairs_ = np;
+    in_cell_order_ = in_cell_order;
 
     x0_.assign(x.begin(), x.end());
     y0_.assign(y.begin(), y.end());
@@ -257,10 +222,88 @@ class VerletNeighbors {
   [[nodiscard]] std::span<const std::uint32_t> order() const noexcept {
     return valid_ ? std::span<const std::uint32_t>(order_) : std::span<const std::uint32_t>();
   }
+  // Whether the last build found the particles already in its cell order (the faster path).
+  [[nodiscard]] bool built_in_cell_order() const noexcept { return valid_ && in_cell_order_; }
   [[nodiscard]] std::size_t cells_x() const noexcept { return cells_x_; }
   [[nodiscard]] std::size_t cells_y() const noexcept { return cells_y_; }
 
  private:
+  // Particles already in this grid's cell order (order_ is the identity): j > i is "later in the
+  // sorted arrays", so the row below is skipped, the own row starts after i, and the output
+  // comes out sorted. Same cutoff expression as pairs_any_order, so both give the same list.
+  std::size_t pairs_in_cell_order(std::span<const double> x, std::span<const double> y,
+                                  std::span<const double> radius, std::size_t nxp) {
+    const std::size_t n = x.size();
+    std::size_t np = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto ii = static_cast<std::uint32_t>(i);
+      const double xi = x[i], yi = y[i], ri = radius[i];
+      const std::size_t c = cell_[i], up = c + nxp;
+      // The own row from i + 1, then the row above: two contiguous ranges.
+      const std::uint32_t ranges[2][2] = {{ii + 1, start_[c + 2]},
+                                          {start_[up - 1], start_[up + 2]}};
+      for (const auto& [k0, k1] : ranges) {
+        reserve_pairs(np + (k1 - k0));
+        PairIndex* out = pairs_.data();
+        for (std::uint32_t k = k0; k < k1; ++k) {
+          const double dx = xi - x[k], dy = yi - y[k], cut = ri + (radius[k] + skin_);
+          out[np] = {ii, k};
+          np += static_cast<std::size_t>(dx * dx + dy * dy < cut * cut);
+        }
+      }
+    }
+    return np;
+  }
+
+  // General input order: each i scans the 3 x 3 cells around it (three contiguous ranges, one
+  // per row, thanks to the ghost ring) in cell-sorted copies and keeps j > i, so the output is
+  // grouped by i in ascending order and each distance is still tested once.
+  std::size_t pairs_any_order(std::span<const double> x, std::span<const double> y,
+                              std::span<const double> radius, std::size_t nxp) {
+    const std::size_t n = x.size();
+    sx_.resize(n);
+    sy_.resize(n);
+    sr_.resize(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::uint32_t p = order_[k];
+      sx_[k] = x[p];
+      sy_[k] = y[p];
+      sr_[k] = radius[p] + skin_;
+    }
+    std::size_t np = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto ii = static_cast<std::uint32_t>(i);
+      const double xi = x[i], yi = y[i], ri = radius[i];
+      const std::size_t c = cell_[i];
+      const std::size_t row_begin = np;
+      for (const std::size_t row : {c - nxp, c, c + nxp}) {
+        const std::uint32_t k0 = start_[row - 1], k1 = start_[row + 2];
+        reserve_pairs(np + (k1 - k0));
+        PairIndex* out = pairs_.data();
+        for (std::uint32_t k = k0; k < k1; ++k) {
+          const double dx = xi - sx_[k], dy = yi - sy_[k], cut = ri + sr_[k];
+          const std::uint32_t j = order_[k];
+          out[np] = {ii, j};
+          np += static_cast<std::size_t>((j > ii) & (dx * dx + dy * dy < cut * cut));
+        }
+      }
+      // Rows arrive in ascending cell order and j ascends within a cell, not across cells.
+      // Rows are short: insertion sort.
+      for (std::size_t a = row_begin + 1; a < np; ++a) {
+        const PairIndex v = pairs_[a];
+        std::size_t b = a;
+        for (; b > row_begin && pairs_[b - 1].j > v.j; --b) pairs_[b] = pairs_[b - 1];
+        pairs_[b] = v;
+      }
+    }
+    return np;
+  }
+
+  // Room for `count` pairs; branch-free appends write one slot past the last kept pair.
+  void reserve_pairs(std::size_t count) {
+    if (pairs_.size() < count) pairs_.resize(2 * count + 64);
+  }
+
   NeighborBuildResult fail(std::uint32_t particle, NeighborError e) noexcept {
     x0_.clear();
     y0_.clear();
@@ -269,6 +312,7 @@ class VerletNeighbors {
 
   double skin_;  // [L]
   bool valid_ = false;
+  bool in_cell_order_ = false;
   std::size_t builds_ = 0;
   std::size_t n_pairs_ = 0;
   std::size_t cells_x_ = 0, cells_y_ = 0;
@@ -281,13 +325,15 @@ class VerletNeighbors {
 // A spatial (cell-major) order: order[k] = old index of the particle placed at k. Cells of
 // width >= cell_size are visited row by row (y outer), particles in a cell by ascending index.
 // Points outside the domain go to the border cells, non-finite ones to the first cell.
+// With cell_size = 2 * (largest radius) + skin this is the grid VerletNeighbors::build uses, so a
+// build right after applying the order takes its faster in-cell-order path.
 [[nodiscard]] inline std::vector<std::uint32_t> spatial_order(std::span<const double> x,
                                                               std::span<const double> y,
                                                               const Box& domain, double cell_size) {
   assert(x.size() == y.size());
   const std::size_t n = std::min(x.size(), y.size());
   const detail::GridShape g =
-      detail::make_grid(domain, cell_size > 0 ? cell_size : 0, detail::max_cells_for(n), false);
+      detail::make_grid(domain, cell_size > 0 ? cell_size : 0, detail::max_cells_for(n));
   std::vector<std::uint32_t> cell(n);
   for (std::size_t i = 0; i < n; ++i) {
     cell[i] = (std::isfinite(x[i]) && std::isfinite(y[i])) ? g.cell_of(x[i], y[i])

@@ -117,14 +117,25 @@ RC_GTEST_PROP(NeighborGrid, OverlapsAndCandidatesEqualBruteForce, ()) {
   const double ratio = *rc::gen::inRange(100, 1001) / 100.0;  // R_max / R_min in [1, 10]
   const double phi = *rc::gen::inRange(5, 150) / 100.0;       // area fraction, overlaps allowed
   const double skin = 0.0333 * *rc::gen::inRange(1, 200) / 100.0;  // [L]
+  const bool presorted = *rc::gen::arbitrary<bool>();
   const auto seed = *rc::gen::arbitrary<std::uint64_t>();
-  const Disks d = random_disks(seed, n, ratio, phi);
+  Disks d = random_disks(seed, n, ratio, phi);
+  if (presorted) {  // exercise the in-cell-order path: reorder on the build's own grid first
+    const double r_max = d.r.empty() ? 0.0 : *std::max_element(d.r.begin(), d.r.end());
+    const auto order = spatial_order(d.x, d.y, d.box, 2 * r_max + skin);
+    std::vector<double> tmp;
+    apply_order(order, d.x, tmp);
+    apply_order(order, d.y, tmp);
+    apply_order(order, d.r, tmp);
+  }
   VerletNeighbors nb(skin);
   const auto res = nb.build(d.x, d.y, d.r, d.box);
   RC_ASSERT(res.ok);
+  if (presorted) RC_ASSERT(nb.built_in_cell_order());
   RC_ASSERT(overlaps_among(d, nb.pairs()) == brute_overlaps(d));
   expect_candidates_match_brute_force(d, skin, nb.pairs());
   RC_TAG(n < 20 ? "n<20" : n < 300 ? "n<300" : n < 1500 ? "n<1500" : "n<=5000");
+  RC_TAG(nb.built_in_cell_order() ? "in cell order" : "any order");
 }
 
 // Random motions between rebuilds, each particle travelling less than skin/2 in total along a
@@ -409,10 +420,10 @@ TEST(NeighborGrid, SkinMustBePositive) {
 }
 
 TEST(SpatialOrder, CellMajorRowByRow) {
-  // Cells of 1 x 1 over [0,4]^2: the order visits cell rows bottom to top, cells left to right,
-  // and keeps ascending index inside a cell.
+  // Cells of 1 x 1 over [0,4]^2 (asking for >= 0.99 gives 4 per axis): the order visits cell rows
+  // bottom to top, cells left to right, and keeps ascending index inside a cell.
   const std::vector<double> x{3.5, 0.5, 1.5, 0.2, 3.9, 1.0}, y{0.1, 3.5, 0.5, 0.9, 0.2, 0.0};
-  const auto order = spatial_order(x, y, {0, 0, 4, 4}, 1.0);
+  const auto order = spatial_order(x, y, {0, 0, 4, 4}, 0.99);  // 4 cells of width 1 per axis
   // cells (col,row): 0:(3,0) 1:(0,3) 2:(1,0) 3:(0,0) 4:(3,0) 5:(1,0)
   const std::vector<std::uint32_t> expected{3, 2, 5, 0, 4, 1};
   EXPECT_EQ(order, expected);
