@@ -118,10 +118,10 @@ std::string join(const std::string& group, const std::string& name) {
   return group == "/" ? "/" + name : group + "/" + name;
 }
 
-Hid string_type(std::size_t length) {
+// Variable-length UTF-8: h5py reads it as str, ParaView and h5dump as text.
+Hid string_type() {
   Hid t(H5Tcopy(H5T_C_S1), H5Tclose);
-  H5Tset_size(t.get(), length + 1);
-  H5Tset_strpad(t.get(), H5T_STR_NULLTERM);
+  H5Tset_size(t.get(), H5T_VARIABLE);
   H5Tset_cset(t.get(), H5T_CSET_UTF8);
   return t;
 }
@@ -216,9 +216,10 @@ struct File::Impl {
 
   void put_string(const std::string& object_path, const std::string& name,
                   const std::string& value) {
-    Hid type = string_type(value.size());
+    Hid type = string_type();
     Hid space(H5Screate(H5S_SCALAR), H5Sclose);
-    put_attribute(object_path, name, type.get(), type.get(), space.get(), value.c_str());
+    const char* text = value.c_str();
+    put_attribute(object_path, name, type.get(), type.get(), space.get(), &text);
   }
 
   void write_dataset(const std::string& dataset_path, const void* data, std::size_t size,

@@ -42,7 +42,7 @@
 
 namespace vdem::h5 {
 
-// A scalar attribute value. Strings are stored as fixed-length, null-terminated UTF-8.
+// A scalar attribute value. Strings are stored as variable-length UTF-8 (h5py reads them as str).
 using AttributeValue = std::variant<double, std::int64_t, std::string>;
 using Attributes = std::map<std::string, AttributeValue>;
 
