@@ -1,0 +1,632 @@
+// vdem — the composed system: disks, half-plane walls and a rigid punch, interacting through one
+// contact model for particle pairs and one for walls/punch. It is a MechanicalSystem
+// (integrators/system.hpp): a stepper moves positions and velocities, compute_forces evaluates
+// every contact without committing history, and commit() accepts the step.
+//
+// The hot loop (DESIGN.md "Data and the hot loop"): candidate pairs come from a Verlet list; each
+// pair's load is computed once into a per-pair slot (in parallel), then every particle gathers
+// its pairs' loads in pair order (in parallel). No atomics, no thread-private buffers: the sums
+// are bitwise the same for any thread count. Ledger sums use fixed-size chunks for the same reason.
+#pragma once
+
+#include <omp.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <span>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "contact/model.hpp"
+#include "error.hpp"
+#include "integrators/system.hpp"
+#include "kernels/geometry.hpp"
+#include "kernels/neighbor_grid.hpp"
+#include "particles.hpp"
+
+namespace vdem {
+
+// A rigid rectangle moving with prescribed velocity; `bottom0` and `centre_x` at t = 0.
+struct PunchBody {
+  double width = 0, height = 0;  // [L]
+  double centre_x = 0;           // [L]
+  double bottom0 = 0;            // [L] bottom face at t = 0
+  Vec2 velocity = Vec2::Zero();  // [L/T]
+  [[nodiscard]] Vec2 offset(double t) const noexcept { return velocity * t; }
+  // Clockwise vertices (outward faces) at time t.
+  [[nodiscard]] std::array<Vec2, 4> vertices(double t) const noexcept {
+    const Vec2 o = offset(t);
+    const double l = centre_x - width / 2 + o.x(), r = centre_x + width / 2 + o.x();
+    const double b = bottom0 + o.y(), top = b + height;
+    return {Vec2{l, b}, Vec2{l, top}, Vec2{r, top}, Vec2{r, b}};
+  }
+};
+
+struct EnergyLedger {  // [F L]
+  double kinetic = 0, potential = 0;
+  StoredEnergy stored;
+  Dissipation dissipated;  // cumulative
+  double damping = 0;      // cumulative work removed by deposition damping
+  double work_punch = 0;   // cumulative work of the punch on the particles
+  double work_walls = 0;   // cumulative work of the walls (zero for fixed walls)
+  double reference = 0;    // kinetic + potential + stored at the start of the ledger
+  [[nodiscard]] double balance_residual() const noexcept {
+    return kinetic + potential + stored.total() + dissipated.total() + damping -
+           (reference + work_punch + work_walls);
+  }
+};
+
+struct StepStats {
+  std::size_t rebuilds = 0;
+  std::size_t pairs = 0;         // candidate pairs in the list
+  std::size_t contacts = 0;      // touching pairs at the last evaluation
+  double max_overlap_ratio = 0;  // max overlap / R* at the last evaluation
+};
+
+template <class PairModel, class WallModel>
+class Simulation {
+ public:
+  struct Config {
+    typename PairModel::Params pair;
+    typename WallModel::Params wall;
+    typename WallModel::Params punch;
+    Vec2 gravity = Vec2::Zero();  // [L/T^2]
+    double dt = 0;                // [T]
+    double skin = 0;              // [L]
+    Box domain{};
+    double local_damping = 0;        // Cundall local damping [-], 0 = off (deposition only)
+    double max_overlap_ratio = 0.5;  // runaway guard: overlap / R*
+  };
+
+  Simulation(Particles p, std::vector<HalfPlane> walls, std::optional<PunchBody> punch, Config c)
+      : p_(std::move(p)), walls_(std::move(walls)), punch_(punch), c_(c), nb_(c.skin) {
+    blocks_[0] = {p_.x.data(), p_.vx.data(), p_.inv_mass.data(), p_.fx.data(), p_.size()};
+    blocks_[1] = {p_.y.data(), p_.vy.data(), p_.inv_mass.data(), p_.fy.data(), p_.size()};
+    blocks_[2] = {p_.angle.data(), p_.omega.data(), p_.inv_inertia.data(), p_.torque.data(),
+                  p_.size()};
+    weight_x_.resize(p_.size());
+    weight_y_.resize(p_.size());
+    for (std::size_t k = 0; k < p_.size(); ++k) {
+      weight_x_[k] = p_.mass[k] * c_.gravity.x();
+      weight_y_[k] = p_.mass[k] * c_.gravity.y();
+    }
+  }
+
+  // --- MechanicalSystem ---------------------------------------------------------------------
+  [[nodiscard]] std::span<const DofBlock> dof_blocks() const noexcept { return blocks_; }
+
+  void compute_forces(double t) {
+    eval_time_ = t;
+    if (nb_.needs_rebuild(p_.x, p_.y, punch_travel_since_build(t))) rebuild(t);
+    pending_ = {};
+    pair_loop();
+    wall_loop();
+    punch_loop(t);
+    if (c_.local_damping > 0)
+      gather<true>();
+    else
+      gather<false>();
+  }
+
+  void commit() {
+    std::swap(pair_history_, pair_next_);
+    std::swap(wall_history_, wall_next_);
+    std::swap(punch_history_, punch_next_);
+    ledger_.dissipated += pending_.dissipated;
+    ledger_.damping += pending_.damping;
+    ledger_.work_punch += pending_.work_punch;
+    ++steps_;
+  }
+
+  // --- state and observation ----------------------------------------------------------------
+  [[nodiscard]] const Particles& particles() const noexcept { return p_; }
+  [[nodiscard]] Particles& particles() noexcept { return p_; }
+  [[nodiscard]] const std::optional<PunchBody>& punch() const noexcept { return punch_; }
+  [[nodiscard]] const std::vector<HalfPlane>& walls() const noexcept { return walls_; }
+  [[nodiscard]] std::size_t steps() const noexcept { return steps_; }
+  [[nodiscard]] const StepStats& stats() const noexcept { return stats_; }
+  [[nodiscard]] const Config& config() const noexcept { return c_; }
+
+  // Vertical force of the particles on the punch at the last evaluation (upward positive) [F].
+  [[nodiscard]] double punch_load() const noexcept { return punch_force_.y(); }
+  [[nodiscard]] Vec2 punch_force() const noexcept { return punch_force_; }
+  // Sum of the wall reaction forces on the particles at the last evaluation [F].
+  [[nodiscard]] Vec2 wall_force_on_particles() const noexcept { return wall_force_; }
+
+  // Kinetic, potential, stored energies now; cumulative terms from the commits so far.
+  [[nodiscard]] EnergyLedger ledger() const {
+    EnergyLedger e = ledger_;
+    double ke = 0, pe = 0;
+    for (std::size_t k = 0; k < p_.size(); ++k) {
+      const double m = p_.mass[k];
+      const double inertia = p_.inv_inertia[k] > 0 ? 1 / p_.inv_inertia[k] : 0;
+      ke += 0.5 * m * (p_.vx[k] * p_.vx[k] + p_.vy[k] * p_.vy[k]) +
+            0.5 * inertia * p_.omega[k] * p_.omega[k];
+      pe -= weight_x_[k] * p_.x[k] + weight_y_[k] * p_.y[k];
+    }
+    e.kinetic = ke;
+    e.potential = pe;
+    e.stored = stored_energy();
+    return e;
+  }
+  // Give every touching contact that has no history (a packing loaded from a file) the history of
+  // a contact loaded monotonically to its present overlap: D = overlap, springs unloaded. Without
+  // it the first step would book the whole loading hysteresis of the bed as dissipated.
+  // Call after the first compute_forces (which builds the lists), before reset_ledger.
+  void prime_history() {
+    const auto pairs = nb_.pairs();
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
+      const auto g = disk_disk(disk(pairs[k].i), disk(pairs[k].j));
+      auto& h = pair_history_[k].normal.max_overlap;
+      if (g.in_contact() && h == 0) h = g.k.overlap;
+    }
+    for (std::size_t c = 0; c < wall_cand_.size(); ++c) {
+      const auto g = disk_half_plane(disk(wall_cand_[c].particle), walls_[wall_cand_[c].wall]);
+      auto& h = wall_history_[c].normal.max_overlap;
+      if (g.in_contact() && h == 0) h = g.k.overlap;
+    }
+  }
+  // Start the energy balance from the current state (e.g. when the punch starts).
+  void reset_ledger() {
+    ledger_ = {};
+    const EnergyLedger now = ledger();
+    ledger_.reference = now.kinetic + now.potential + now.stored.total();
+  }
+
+  // Contacts touching at the last evaluation: particle indices (j = -1 - wall for walls, -1000 for
+  // the punch) and the normal and tangential force magnitudes on i.
+  struct ContactRecord {
+    std::int64_t i, j;
+    double normal_force, tangential_force;
+  };
+  [[nodiscard]] std::vector<ContactRecord> contact_records() const;
+
+  // Time the punch's bottom face first touches particle material beneath it, for a punch placed
+  // with `bottom0` (used to start the punch touching the highest particle under it).
+  [[nodiscard]] static double touching_bottom(const Particles& p, double centre_x, double width);
+
+ private:
+  static constexpr std::size_t chunk = 1024;  // fixed reduction blocks: thread-count independent
+  static constexpr std::int64_t punch_tag = -1000;
+
+  struct Pending {
+    Dissipation dissipated;
+    double damping = 0;
+    double work_punch = 0;
+  };
+  struct WallCandidate {
+    std::uint32_t particle;
+    std::uint32_t wall;
+  };
+  struct SideLoad {  // load of a wall or punch contact on its particle
+    double fx = 0, fy = 0, torque = 0;
+  };
+
+  [[nodiscard]] Disk disk(std::size_t k) const noexcept {
+    return {{p_.x[k], p_.y[k]}, {p_.vx[k], p_.vy[k]}, p_.omega[k], p_.radius[k], p_.mass[k]};
+  }
+
+  [[nodiscard]] double punch_travel_since_build(double t) const noexcept {
+    if (!punch_) return 0;
+    return (punch_->offset(t) - punch_->offset(build_time_)).norm();
+  }
+
+  [[noreturn]] void fail_contact(std::int64_t i, std::int64_t j, const std::string& what) const {
+    std::ostringstream os;
+    os << "runaway at step " << steps_ << " (t = " << eval_time_ << "): contact of particle id "
+       << p_.id[std::size_t(i)];
+    if (j >= 0)
+      os << " with particle id " << p_.id[std::size_t(j)];
+    else if (j == punch_tag)
+      os << " with the punch";
+    else
+      os << " with wall " << (-1 - j);
+    os << ": " << what;
+    throw Error(os.str());
+  }
+
+  void rebuild(double t) {
+    const Box dom = c_.domain;
+    const auto res = nb_.build(p_.x, p_.y, p_.radius, dom);
+    if (!res.ok) {
+      const std::size_t k = res.particle;
+      std::ostringstream os;
+      os << "particle id " << p_.id[k] << " left the domain [" << dom.xmin << ", " << dom.ymin
+         << ", " << dom.xmax << ", " << dom.ymax << "] at step " << steps_ << " (t = " << t
+         << "): position (" << p_.x[k] << ", " << p_.y[k] << "), velocity (" << p_.vx[k] << ", "
+         << p_.vy[k] << ")";
+      throw Error(os.str());
+    }
+    // Pair history follows its pair (no reorder during a run: the identity map).
+    const auto pairs = nb_.pairs();
+    std::vector<typename PairModel::History> carried(pairs.size());
+    identity_.resize(p_.size());
+    for (std::size_t k = 0; k < identity_.size(); ++k) identity_[k] = std::uint32_t(k);
+    carry_history<typename PairModel::History>(old_pairs_, pair_history_, pairs, carried, identity_,
+                                               carry_scratch_);
+    pair_history_ = std::move(carried);
+    pair_next_.assign(pairs.size(), {});
+    old_pairs_.assign(pairs.begin(), pairs.end());
+    pair_load_.assign(pairs.size() * 4, 0.0);
+    // Incidence lists: each particle's pairs in increasing pair index (the gather order).
+    const std::size_t n = p_.size();
+    inc_offset_.assign(n + 1, 0);
+    for (const PairIndex& q : pairs) ++inc_offset_[q.i + 1], ++inc_offset_[q.j + 1];
+    for (std::size_t k = 0; k < n; ++k) inc_offset_[k + 1] += inc_offset_[k];
+    inc_entry_.resize(2 * pairs.size());
+    std::vector<std::uint32_t> fill(inc_offset_.begin(), inc_offset_.end() - 1);
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
+      inc_entry_[fill[pairs[k].i]++] = std::uint32_t(2 * k);
+      inc_entry_[fill[pairs[k].j]++] = std::uint32_t(2 * k + 1);
+    }
+    // Walls: particles within R + skin of a wall line are candidates; history keyed by
+    // (particle, wall) follows them.
+    std::vector<WallCandidate> wc;
+    std::vector<typename WallModel::History> wh;
+    for (std::size_t k = 0; k < n; ++k) {
+      for (std::size_t w = 0; w < walls_.size(); ++w) {
+        const double gap = (Vec2{p_.x[k], p_.y[k]} - walls_[w].point).dot(walls_[w].normal);
+        if (gap < p_.radius[k] + c_.skin) {
+          wc.push_back({std::uint32_t(k), std::uint32_t(w)});
+          wh.push_back(find_wall_history(std::uint32_t(k), std::uint32_t(w)));
+        }
+      }
+    }
+    wall_cand_ = std::move(wc);
+    wall_history_ = std::move(wh);
+    wall_next_.assign(wall_cand_.size(), {});
+    wall_load_.assign(wall_cand_.size(), {});
+    // Punch: particles within R + skin of the rectangle.
+    std::vector<std::uint32_t> pc;
+    std::vector<typename WallModel::History> ph;
+    if (punch_) {
+      const auto v = punch_->vertices(t);
+      for (std::size_t k = 0; k < n; ++k) {
+        Disk d = disk(k);
+        d.radius += c_.skin;
+        const auto g = disk_convex_polygon(d, v, {});
+        if (g.status != GeometryStatus::separated) {
+          pc.push_back(std::uint32_t(k));
+          ph.push_back(find_punch_history(std::uint32_t(k)));
+        }
+      }
+    }
+    punch_cand_ = std::move(pc);
+    punch_history_ = std::move(ph);
+    punch_next_.assign(punch_cand_.size(), {});
+    punch_load_.assign(punch_cand_.size(), {});
+    build_time_ = t;
+    ++stats_.rebuilds;
+    stats_.pairs = pairs.size();
+  }
+
+  typename WallModel::History find_wall_history(std::uint32_t k, std::uint32_t w) const {
+    // Old candidates are sorted by particle: binary search, then a short scan.
+    auto it =
+        std::lower_bound(wall_cand_.begin(), wall_cand_.end(), k,
+                         [](const WallCandidate& a, std::uint32_t b) { return a.particle < b; });
+    for (; it != wall_cand_.end() && it->particle == k; ++it)
+      if (it->wall == w) return wall_history_[std::size_t(it - wall_cand_.begin())];
+    return {};
+  }
+  typename WallModel::History find_punch_history(std::uint32_t k) const {
+    auto it = std::lower_bound(punch_cand_.begin(), punch_cand_.end(), k);
+    if (it != punch_cand_.end() && *it == k)
+      return punch_history_[std::size_t(it - punch_cand_.begin())];
+    return {};
+  }
+
+  // Energy a contact held when it opens is lost with its history: count it as dissipated.
+  template <class Model>
+  static void release(const typename Model::Params& prm, const typename Model::History& h,
+                      double r_eff, Dissipation& d) noexcept {
+    if constexpr (Model::has_tangential)
+      d.sliding += Model::TangentialLaw::stored_energy(prm.tangential, h.tangential);
+    if constexpr (Model::has_rolling)
+      d.rolling += Model::RollingLaw::stored_energy(prm.rolling, h.rolling, r_eff);
+  }
+
+  void pair_loop() {
+    const auto pairs = nb_.pairs();
+    const std::size_t np = pairs.size();
+    const std::size_t nchunks = (np + chunk - 1) / chunk;
+    chunk_diss_.assign(nchunks, {});
+    chunk_contacts_.assign(nchunks, 0);
+    chunk_overlap_.assign(nchunks, 0.0);
+    chunk_error_.assign(nchunks, -1);
+    const double dt = c_.dt;
+    const double guard = c_.max_overlap_ratio;
+#pragma omp parallel for schedule(static)
+    for (std::size_t ch = 0; ch < nchunks; ++ch) {
+      Dissipation diss;
+      std::size_t contacts = 0;
+      double worst = 0;
+      const std::size_t end = std::min(np, (ch + 1) * chunk);
+      for (std::size_t k = ch * chunk; k < end; ++k) {
+        const PairIndex q = pairs[k];
+        const auto g = disk_disk(disk(q.i), disk(q.j));
+        double* out = &pair_load_[4 * k];
+        if (!g.in_contact()) {
+          const auto& h = pair_history_[k];
+          if (h.normal.max_overlap > 0) {
+            const double ri = p_.radius[q.i], rj = p_.radius[q.j];
+            release<PairModel>(c_.pair, h, ri * rj / (ri + rj), diss);
+          }
+          pair_next_[k] = {};
+          out[0] = out[1] = out[2] = out[3] = 0;
+          if (g.is_error() && chunk_error_[ch] < 0) chunk_error_[ch] = std::int64_t(k);
+          continue;
+        }
+        const auto r = PairModel::evaluate(c_.pair, pair_history_[k], g.k, dt);
+        const PairBodyLoads b = moment_update(r.load, g.k.r_i, g.k.r_j);
+        out[0] = b.i.force.x();
+        out[1] = b.i.force.y();
+        out[2] = b.i.torque;
+        out[3] = b.j.torque;
+        pair_next_[k] = r.next;
+        diss += r.dissipated;
+        ++contacts;
+        worst = std::max(worst, g.k.overlap / g.k.r_eff);
+      }
+      chunk_diss_[ch] = diss;
+      chunk_contacts_[ch] = contacts;
+      chunk_overlap_[ch] = worst;
+    }
+    std::size_t contacts = 0;
+    double worst = 0;
+    for (std::size_t ch = 0; ch < nchunks; ++ch) {
+      if (chunk_error_[ch] >= 0) {
+        const PairIndex q = pairs[std::size_t(chunk_error_[ch])];
+        fail_contact(q.i, q.j, to_string(disk_disk(disk(q.i), disk(q.j)).status));
+      }
+      pending_.dissipated += chunk_diss_[ch];
+      contacts += chunk_contacts_[ch];
+      worst = std::max(worst, chunk_overlap_[ch]);
+    }
+    stats_.contacts = contacts;
+    stats_.max_overlap_ratio = worst;
+    if (worst > guard) {
+      for (std::size_t k = 0; k < np; ++k) {
+        const auto g = disk_disk(disk(pairs[k].i), disk(pairs[k].j));
+        if (g.in_contact() && g.k.overlap / g.k.r_eff > guard) {
+          std::ostringstream os;
+          os << "overlap " << g.k.overlap << " is " << g.k.overlap / g.k.r_eff
+             << " of R* = " << g.k.r_eff << ", beyond max_overlap_fraction = " << guard
+             << " (time step too large or stiffness too small?)";
+          fail_contact(pairs[k].i, pairs[k].j, os.str());
+        }
+      }
+    }
+  }
+
+  // One rigid-side contact (wall or punch) of particle k.
+  template <class Geometry>
+  void side_contact(std::size_t k, const Geometry& g, const typename WallModel::Params& prm,
+                    const typename WallModel::History& h, typename WallModel::History& next,
+                    SideLoad& load, std::int64_t tag) {
+    if (!g.in_contact()) {
+      if (h.normal.max_overlap > 0) release<WallModel>(prm, h, p_.radius[k], pending_.dissipated);
+      next = {};
+      load = {};
+      if (g.is_error()) fail_contact(std::int64_t(k), tag, to_string(g.status));
+      return;
+    }
+    if (g.k.overlap / g.k.r_eff > c_.max_overlap_ratio) {
+      std::ostringstream os;
+      os << "overlap " << g.k.overlap << " is " << g.k.overlap / g.k.r_eff
+         << " of R = " << g.k.r_eff << ", beyond max_overlap_fraction = " << c_.max_overlap_ratio;
+      fail_contact(std::int64_t(k), tag, os.str());
+    }
+    const auto r = WallModel::evaluate(prm, h, g.k, c_.dt);
+    next = r.next;
+    pending_.dissipated += r.dissipated;
+    load = {r.load.force.x(), r.load.force.y(), cross(g.k.r_i, r.load.force) + r.load.couple};
+  }
+
+  void wall_loop() {
+    wall_force_ = Vec2::Zero();
+    for (std::size_t c = 0; c < wall_cand_.size(); ++c) {
+      const std::size_t k = wall_cand_[c].particle;
+      const std::uint32_t w = wall_cand_[c].wall;
+      side_contact(k, disk_half_plane(disk(k), walls_[w]), c_.wall, wall_history_[c], wall_next_[c],
+                   wall_load_[c], -1 - std::int64_t(w));
+      wall_force_ += Vec2{wall_load_[c].fx, wall_load_[c].fy};
+    }
+  }
+
+  void punch_loop(double t) {
+    punch_force_ = Vec2::Zero();
+    if (!punch_) return;
+    const auto v = punch_->vertices(t);
+    const RigidMotion motion{Vec2{punch_->centre_x, punch_->bottom0} + punch_->offset(t),
+                             punch_->velocity, 0};
+    Vec2 on_particles = Vec2::Zero();
+    for (std::size_t c = 0; c < punch_cand_.size(); ++c) {
+      const std::size_t k = punch_cand_[c];
+      side_contact(k, disk_convex_polygon(disk(k), v, motion), c_.punch, punch_history_[c],
+                   punch_next_[c], punch_load_[c], punch_tag);
+      on_particles += Vec2{punch_load_[c].fx, punch_load_[c].fy};
+    }
+    punch_force_ = -on_particles;
+    pending_.work_punch = on_particles.dot(punch_->velocity) * c_.dt;
+  }
+
+  template <bool Damped>
+  void gather() {
+    const std::size_t n = p_.size();
+    const double* load = pair_load_.data();
+    const std::uint32_t* entry = inc_entry_.data();
+    const std::uint32_t* offset = inc_offset_.data();
+#pragma omp parallel for schedule(static)
+    for (std::size_t k = 0; k < n; ++k) {
+      double fx = weight_x_[k], fy = weight_y_[k], tq = 0;
+      for (std::uint32_t e = offset[k]; e < offset[k + 1]; ++e) {
+        const std::uint32_t code = entry[e];
+        const double* l = load + 4 * (code >> 1);
+        if (code & 1u) {  // particle is j of the pair
+          fx -= l[0];
+          fy -= l[1];
+          tq += l[3];
+        } else {
+          fx += l[0];
+          fy += l[1];
+          tq += l[2];
+        }
+      }
+      p_.fx[k] = fx;
+      p_.fy[k] = fy;
+      p_.torque[k] = tq;
+    }
+    for (std::size_t c = 0; c < wall_cand_.size(); ++c)
+      add_side(wall_cand_[c].particle, wall_load_[c]);
+    for (std::size_t c = 0; c < punch_cand_.size(); ++c) add_side(punch_cand_[c], punch_load_[c]);
+    if constexpr (Damped) damp();
+    for (std::size_t k = 0; k < n; ++k) {
+      if (!std::isfinite(p_.fx[k]) || !std::isfinite(p_.fy[k]) || !std::isfinite(p_.torque[k])) {
+        std::ostringstream os;
+        os << "runaway at step " << steps_ << " (t = " << eval_time_ << "): particle id "
+           << p_.id[k] << " has a non-finite force (" << p_.fx[k] << ", " << p_.fy[k]
+           << ") or torque " << p_.torque[k];
+        throw Error(os.str());
+      }
+    }
+  }
+
+  void add_side(std::size_t k, const SideLoad& l) noexcept {
+    p_.fx[k] += l.fx;
+    p_.fy[k] += l.fy;
+    p_.torque[k] += l.torque;
+  }
+
+  // Cundall's local non-viscous damping (deposition only): each DOF's force is reduced by
+  // alpha |F| in the direction opposing its velocity. The removed power is booked as `damping`.
+  void damp() noexcept {
+    const double a = c_.local_damping;
+    double removed = 0;
+    auto one = [a, &removed](double& f, double v) {
+      const double d = a * std::abs(f) * (v > 0 ? 1.0 : (v < 0 ? -1.0 : 0.0));
+      f -= d;
+      removed += d * v;
+    };
+    for (std::size_t k = 0; k < p_.size(); ++k) {
+      one(p_.fx[k], p_.vx[k]);
+      one(p_.fy[k], p_.vy[k]);
+      one(p_.torque[k], p_.omega[k]);
+    }
+    pending_.damping = removed * c_.dt;
+  }
+
+  [[nodiscard]] StoredEnergy stored_energy() const {
+    StoredEnergy e;
+    auto add = [&e](const StoredEnergy& s) {
+      e.normal += s.normal;
+      e.tangential += s.tangential;
+      e.rolling += s.rolling;
+    };
+    const auto pairs = nb_.pairs();
+    for (std::size_t k = 0; k < pairs.size() && k < pair_history_.size(); ++k) {
+      const auto g = disk_disk(disk(pairs[k].i), disk(pairs[k].j));
+      if (g.in_contact())
+        add(PairModel::stored_energy(c_.pair, pair_history_[k], g.k.overlap, g.k.r_eff));
+    }
+    for (std::size_t c = 0; c < wall_cand_.size() && c < wall_history_.size(); ++c) {
+      const auto g = disk_half_plane(disk(wall_cand_[c].particle), walls_[wall_cand_[c].wall]);
+      if (g.in_contact())
+        add(WallModel::stored_energy(c_.wall, wall_history_[c], g.k.overlap, g.k.r_eff));
+    }
+    if (punch_) {
+      const auto v = punch_->vertices(eval_time_);
+      for (std::size_t c = 0; c < punch_cand_.size() && c < punch_history_.size(); ++c) {
+        const auto g = disk_convex_polygon(disk(punch_cand_[c]), v, {});
+        if (g.in_contact())
+          add(WallModel::stored_energy(c_.punch, punch_history_[c], g.k.overlap, g.k.r_eff));
+      }
+    }
+    return e;
+  }
+
+  Particles p_;
+  std::vector<HalfPlane> walls_;
+  std::optional<PunchBody> punch_;
+  Config c_;
+  std::array<DofBlock, 3> blocks_{};
+  std::vector<double> weight_x_, weight_y_;  // [F] m g per particle
+
+  VerletNeighbors nb_;
+  std::vector<PairIndex> old_pairs_;
+  std::vector<std::uint32_t> identity_;
+  HistoryCarryScratch carry_scratch_;
+  std::vector<typename PairModel::History> pair_history_, pair_next_;
+  std::vector<double> pair_load_;  // per pair: fx, fy on i; torque on i; torque on j
+  std::vector<std::uint32_t> inc_offset_, inc_entry_;
+
+  std::vector<WallCandidate> wall_cand_;
+  std::vector<typename WallModel::History> wall_history_, wall_next_;
+  std::vector<SideLoad> wall_load_;
+  std::vector<std::uint32_t> punch_cand_;
+  std::vector<typename WallModel::History> punch_history_, punch_next_;
+  std::vector<SideLoad> punch_load_;
+
+  std::vector<Dissipation> chunk_diss_;
+  std::vector<std::size_t> chunk_contacts_;
+  std::vector<double> chunk_overlap_;
+  std::vector<std::int64_t> chunk_error_;
+
+  Pending pending_;
+  EnergyLedger ledger_;
+  StepStats stats_;
+  Vec2 punch_force_ = Vec2::Zero();
+  Vec2 wall_force_ = Vec2::Zero();
+  double build_time_ = 0;
+  double eval_time_ = 0;
+  std::size_t steps_ = 0;
+};
+
+template <class PairModel, class WallModel>
+auto Simulation<PairModel, WallModel>::contact_records() const -> std::vector<ContactRecord> {
+  std::vector<ContactRecord> out;
+  const auto pairs = nb_.pairs();
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    const auto g = disk_disk(disk(pairs[k].i), disk(pairs[k].j));
+    if (!g.in_contact()) continue;
+    const Vec2 f{pair_load_[4 * k], pair_load_[4 * k + 1]};
+    out.push_back({pairs[k].i, pairs[k].j, f.dot(g.k.n), f.dot(g.k.t)});
+  }
+  for (std::size_t c = 0; c < wall_cand_.size(); ++c) {
+    const auto g = disk_half_plane(disk(wall_cand_[c].particle), walls_[wall_cand_[c].wall]);
+    if (!g.in_contact()) continue;
+    const Vec2 f{wall_load_[c].fx, wall_load_[c].fy};
+    out.push_back({wall_cand_[c].particle, -1 - std::int64_t(wall_cand_[c].wall), f.dot(g.k.n),
+                   f.dot(g.k.t)});
+  }
+  if (punch_) {
+    const auto v = punch_->vertices(eval_time_);
+    for (std::size_t c = 0; c < punch_cand_.size(); ++c) {
+      const auto g = disk_convex_polygon(disk(punch_cand_[c]), v, {});
+      if (!g.in_contact()) continue;
+      const Vec2 f{punch_load_[c].fx, punch_load_[c].fy};
+      out.push_back({punch_cand_[c], punch_tag, f.dot(g.k.n), f.dot(g.k.t)});
+    }
+  }
+  return out;
+}
+
+template <class PairModel, class WallModel>
+double Simulation<PairModel, WallModel>::touching_bottom(const Particles& p, double centre_x,
+                                                         double width) {
+  double bottom = -std::numeric_limits<double>::infinity();
+  const double l = centre_x - width / 2, r = centre_x + width / 2;
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    const double R = p.radius[k];
+    const double dx = p.x[k] < l ? l - p.x[k] : (p.x[k] > r ? p.x[k] - r : 0.0);
+    if (dx >= R) continue;
+    bottom = std::max(bottom, p.y[k] + std::sqrt(R * R - dx * dx));  // face or corner touch
+  }
+  return bottom;
+}
+
+}  // namespace vdem
