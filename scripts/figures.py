@@ -1,0 +1,314 @@
+#!/usr/bin/python3
+"""Figures 1, 2 and 4 of the flat-punch paper (and an energy-ledger plot per case) from the per-case
+HDF5 files of a vdem results folder. Layout: docs/output_format.md.
+
+    /usr/bin/python3 scripts/figures.py RESULTS [--out DIR] [--no-energy]
+
+Each case file is RESULTS/<name>.h5; the case name is the /parameters attribute `case`, else the
+file name. Missing cases are skipped with a message. Also imported by scripts/report.py for the
+readers below.
+"""
+import argparse
+import glob
+import os
+import sys
+
+import numpy as np
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.collections import EllipseCollection  # noqa: E402
+from matplotlib.patches import Rectangle  # noqa: E402
+import h5py  # noqa: E402
+
+CASES = ["Km=0", "Km=50", "Km=300", "Km=1000", "Frictional", "Small", "Mtan=0.5"]
+LEDGER = ["kinetic", "potential", "stored_normal", "stored_tangential", "stored_rolling",
+          "dissipated_normal", "dissipated_sliding", "dissipated_rolling", "work_punch",
+          "work_walls", "residual"]
+FIG1_INDENT, FIG2_INDENT, FIG4_MAX = 0.05, 0.25, 0.475  # [in]
+
+
+def text(v):
+    return v.decode() if isinstance(v, bytes) else v
+
+
+def scalar(v):
+    if isinstance(v, (bytes, str)):
+        return text(v)
+    if isinstance(v, np.ndarray):
+        return v.tolist()
+    return v.item() if hasattr(v, "item") else v
+
+
+class Case:
+    """One case file, opened read-only; fields are read on demand."""
+
+    def __init__(self, path):
+        self.path = path
+        self.file = h5py.File(path, "r")
+        f = self.file
+        self.params = {k: scalar(v) for k, v in f["parameters"].attrs.items()} \
+            if "parameters" in f else {}
+        self.name = self.params.get("case") or os.path.splitext(os.path.basename(path))[0]
+        self.root = {k: scalar(v) for k, v in f.attrs.items()}
+        self.geometry = {k: scalar(v) for k, v in f["geometry"].attrs.items()} \
+            if "geometry" in f else None
+
+    def has(self, p):
+        return p in self.file
+
+    def series(self, group):
+        g = self.file[group]
+        return np.asarray(g["step"]), np.asarray(g["time"]), np.asarray(g["value"])
+
+    def observable(self, name):
+        return self.series("observables/" + name) if self.has("observables/" + name) else None
+
+    def load_curve(self):
+        """(indentation [in], load [lbf]) on the steps both series share."""
+        ind, load = self.observable("indentation"), self.observable("load")
+        if ind is None or load is None:
+            return None
+        common, i1, i2 = np.intersect1d(ind[0], load[0], return_indices=True)
+        return ind[2][i1], load[2][i2]
+
+    def snapshot_indentations(self):
+        base = "particles/disks/"
+        if not self.has(base + "position/value"):
+            return np.array([])
+        if self.has(base + "indentation/value"):
+            return np.asarray(self.file[base + "indentation/value"])
+        ind = self.observable("indentation")
+        if ind is None:
+            return np.array([])
+        return np.interp(np.asarray(self.file[base + "position/step"]), ind[0], ind[2])
+
+    def snapshot(self, indentation):
+        """The snapshot nearest the requested indentation, as a dict of arrays; None if none."""
+        d = self.snapshot_indentations()
+        if d.size == 0:
+            return None
+        k = int(np.argmin(np.abs(d - indentation)))
+        base = "particles/disks/"
+        s = {"frame": k, "indentation": float(d[k]), "requested": indentation,
+             "step": int(self.file[base + "position/step"][k]),
+             "time": float(self.file[base + "position/time"][k])}
+        for field in ("position", "velocity", "omega", "rotation", "radius", "id"):
+            if self.has(base + field + "/value"):
+                s[field] = np.asarray(self.file[base + field + "/value"][k])
+            elif self.has(base + field) and isinstance(self.file[base + field], h5py.Dataset):
+                s[field] = np.asarray(self.file[base + field])
+        return s
+
+    def punch(self):
+        """(centre x, face y at indentation 0, width, drawn height) [in], from /geometry."""
+        g = self.geometry
+        if g is None:
+            return None
+        return (g["punch_center_x"], g["punch_bottom_y0"], g["punch_width"],
+                g.get("punch_height", 0.5 * g["punch_width"]))
+
+    def close(self):
+        self.file.close()
+
+
+def open_cases(folder):
+    """{case name: Case} for the finished .h5 files of a folder (".part" files are reported)."""
+    cases = {}
+    for path in sorted(glob.glob(os.path.join(folder, "*.h5"))):
+        try:
+            c = Case(path)
+        except (OSError, KeyError) as e:
+            print(f"figures: skipping {path}: cannot read it ({e})", file=sys.stderr)
+            continue
+        if "parameters" in c.file and c.params.get("kind") == "packing":
+            c.close()
+            continue
+        cases[c.name] = c
+    for path in sorted(glob.glob(os.path.join(folder, "*.h5.part"))):
+        print(f"figures: ignoring unfinished {path}", file=sys.stderr)
+    return cases
+
+
+def window(case):
+    """Zoom on the region under the punch: (xmin, xmax, ymin, ymax) [in]."""
+    cx, y0, w, _ = case.punch()
+    half = 2.5 * max(w, 1.0)
+    return cx - half, cx + half, y0 - 2.2 * max(w, 1.0), y0 + 0.35 * max(w, 1.0)
+
+
+def draw_field(fig, ax, case, snap, field, label):
+    xmin, xmax, ymin, ymax = window(case)
+    xy, r, v = snap["position"], snap["radius"], snap[field]
+    m = 0.1
+    sel = (xy[:, 0] > xmin - m) & (xy[:, 0] < xmax + m) & (xy[:, 1] > ymin - m) & \
+        (xy[:, 1] < ymax + m)
+    # A robust symmetric scale: a few extreme disks must not wash out the pattern.
+    vmax = float(np.percentile(np.abs(v[sel]), 99.5)) if np.any(sel) else 1.0
+    vmax = vmax if vmax > 0 else 1.0
+    clipped = np.any(np.abs(v[sel]) > vmax)
+    coll = EllipseCollection(2 * r[sel], 2 * r[sel], np.zeros(sel.sum()), units="xy",
+                             offsets=xy[sel], offset_transform=ax.transData, cmap="RdBu_r",
+                             edgecolors="none")
+    coll.set_array(v[sel])
+    coll.set_clim(-vmax, vmax)
+    ax.add_collection(coll)
+    cx, y0, w, h = case.punch()
+    face = y0 - snap["indentation"]
+    ax.add_patch(Rectangle((cx - w / 2, face), w, h, facecolor="0.75", edgecolor="k", lw=1.5,
+                           zorder=3))
+    ax.set_xlim(xmin, xmax)
+    ax.set_ylim(ymin, ymax)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [in]")
+    ax.set_ylabel("y [in]")
+    note = "" if abs(snap["indentation"] - snap["requested"]) < 5e-3 else \
+        f" (nearest snapshot to {snap['requested']:.3f} in)"
+    ax.set_title(f"{case.name}: indentation {snap['indentation']:.4f} in{note}", fontsize=10)
+    fig.colorbar(coll, ax=ax, label=label, shrink=0.8, extend="both" if clipped else "neither")
+
+
+def needs(case, snap, fields, what):
+    if case.geometry is None:
+        print(f"figures: {what}: {case.name} has no /geometry; skipped", file=sys.stderr)
+        return False
+    if snap is None:
+        print(f"figures: {what}: {case.name} has no snapshots; skipped", file=sys.stderr)
+        return False
+    missing = [f for f in fields if f not in snap]
+    if missing:
+        print(f"figures: {what}: {case.name} lacks {', '.join(missing)}; skipped", file=sys.stderr)
+        return False
+    return True
+
+
+def figure1(cases, out):
+    panels = [(n, cases[n]) for n in ("Km=0", "Km=50") if n in cases]
+    for n in ("Km=0", "Km=50"):
+        if n not in cases:
+            print(f"figures: figure 1: case {n} missing; its panel is skipped", file=sys.stderr)
+    snaps = [(c, c.snapshot(FIG1_INDENT)) for _, c in panels]
+    snaps = [(c, s) for c, s in snaps if needs(c, s, ("position", "radius", "omega"), "figure 1")]
+    if not snaps:
+        return None
+    fig, axes = plt.subplots(1, len(snaps), figsize=(7 * len(snaps), 4.6), squeeze=False)
+    for ax, (c, s) in zip(axes[0], snaps):
+        draw_field(fig, ax, c, s, "omega", "rotation rate ω [rad/s]")
+    fig.suptitle("Figure 1: particle rotation rate at 0.05 in indentation "
+                 "(f = 0, punch width 1 in, tan φm = 0.1)")
+    fig.tight_layout()
+    path = os.path.join(out, "figure1_rotation_rate.png")
+    fig.savefig(path, dpi=150)
+    plt.close(fig)
+    return path
+
+
+def figure2(cases, out):
+    c = cases.get("Km=300")
+    if c is None:
+        print("figures: figure 2: case Km=300 missing; skipped", file=sys.stderr)
+        return None
+    s = c.snapshot(FIG2_INDENT)
+    if not needs(c, s, ("position", "radius", "rotation"), "figure 2"):
+        return None
+    fig, ax = plt.subplots(figsize=(7.5, 4.8))
+    draw_field(fig, ax, c, s, "rotation", "cumulative rotation [rad]")
+    fig.suptitle("Figure 2: particle rotation at 0.25 in indentation (Km = 300 lbf/rad)")
+    fig.tight_layout()
+    path = os.path.join(out, "figure2_rotation.png")
+    fig.savefig(path, dpi=150)
+    plt.close(fig)
+    return path
+
+
+def figure4(cases, out):
+    fig, ax = plt.subplots(figsize=(7, 5))
+    styles = ["-", "--", "-.", ":"]
+    drawn = 0
+    for k, name in enumerate(CASES):
+        c = cases.get(name)
+        if c is None:
+            print(f"figures: figure 4: case {name} missing; skipped", file=sys.stderr)
+            continue
+        curve = c.load_curve()
+        if curve is None:
+            print(f"figures: figure 4: {name} has no load/indentation series; skipped",
+                  file=sys.stderr)
+            continue
+        d, load = curve
+        sel = d <= FIG4_MAX + 1e-12
+        ax.plot(d[sel], load[sel], styles[k % len(styles)], color=f"C{k}", label=name, lw=1.2)
+        drawn += 1
+    if drawn == 0:
+        plt.close(fig)
+        return None
+    ax.set_xlim(0, FIG4_MAX)
+    ax.set_xlabel("indentation [in]")
+    ax.set_ylabel("load [lbf]")
+    ax.set_title("Figure 4: load–displacement of the punch")
+    ax.grid(alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    path = os.path.join(out, "figure4_load.png")
+    fig.savefig(path, dpi=150)
+    plt.close(fig)
+    return path
+
+
+def energy_figure(case, out):
+    terms = [(n, case.observable(n)) for n in LEDGER]
+    terms = [(n, s) for n, s in terms if s is not None]
+    if not terms:
+        print(f"figures: energy: {case.name} has no ledger; skipped", file=sys.stderr)
+        return None
+    fig, (ax, axr) = plt.subplots(2, 1, figsize=(7, 6.5), sharex=True,
+                                  gridspec_kw={"height_ratios": [3, 1]})
+    for n, (_, t, v) in terms:
+        if n != "residual":
+            ax.plot(t, v, label=n, lw=1)
+    res = dict(terms).get("residual")
+    if res is not None:
+        axr.plot(res[1], res[2], color="k", lw=1)
+    ax.set_ylabel("energy [lbf·in]")
+    ax.legend(fontsize=7, ncol=2)
+    ax.grid(alpha=0.3)
+    axr.set_ylabel("residual [lbf·in]")
+    axr.set_xlabel("time [s]")
+    axr.grid(alpha=0.3)
+    ax.set_title(f"Energy ledger: {case.name}")
+    fig.tight_layout()
+    path = os.path.join(out, f"energy_{case.name}.png")
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("results", help="results folder with one <case>.h5 per case")
+    ap.add_argument("--out", help="folder for the PNGs (default: the results folder)")
+    ap.add_argument("--no-energy", action="store_true", help="skip the energy-ledger plots")
+    a = ap.parse_args(argv)
+    out = a.out or a.results
+    if not os.path.isdir(a.results):
+        print(f"figures: results folder '{a.results}' does not exist", file=sys.stderr)
+        return 1
+    os.makedirs(out, exist_ok=True)
+    cases = open_cases(a.results)
+    if not cases:
+        print(f"figures: no readable case files (*.h5) in '{a.results}'", file=sys.stderr)
+        return 1
+    made = [figure1(cases, out), figure2(cases, out), figure4(cases, out)]
+    if not a.no_energy:
+        made += [energy_figure(c, out) for c in cases.values()]
+    for p in made:
+        if p:
+            print(f"figures: wrote {p}")
+    for c in cases.values():
+        c.close()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
