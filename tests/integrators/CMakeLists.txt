@@ -1,0 +1,3 @@
+vdem_test(NAME test_integrators SOURCES test_integrators.cpp LABELS unit verification)
+vdem_test(NAME test_integrator_collision SOURCES test_integrator_collision.cpp LABELS verification)
+vdem_test(NAME test_integrator_stability SOURCES test_integrator_stability.cpp LABELS stability)
