@@ -80,29 +80,24 @@ PairSet as_set(std::span<const PairIndex> pairs) {
 
 // Candidate list against the stated criterion |x_i - x_j| < R_i + R_j + skin, evaluated
 // independently; pairs within a relative 1e-12 of the cutoff may go either way (rounding).
+// The list is walked alongside the lexicographic (i, j) loop, so it must also be sorted, free of
+// duplicates and name only pairs with i < j < N.
 void expect_candidates_match_brute_force(const Disks& d, double skin,
                                          std::span<const PairIndex> pairs) {
   const PairSet got = as_set(pairs);
-  RC_ASSERT(std::is_sorted(got.begin(), got.end()));
-  RC_ASSERT(std::adjacent_find(got.begin(), got.end()) == got.end());
-  for (const auto& [i, j] : got) RC_ASSERT(i < j);
-  std::size_t in = 0;
-  for (std::size_t i = 0; i < d.size(); ++i) {
-    for (std::size_t j = i + 1; j < d.size(); ++j) {
+  std::size_t next = 0, missing = 0, extra = 0;
+  for (std::uint32_t i = 0; i < d.size(); ++i) {
+    for (std::uint32_t j = i + 1; j < d.size(); ++j) {
       const double dist = std::sqrt(gap2(d, i, j)), cut = d.r[i] + d.r[j] + skin;
-      const bool listed =
-          std::binary_search(got.begin(), got.end(), std::pair<std::uint32_t, std::uint32_t>(i, j));
-      if (dist < cut * (1 - 1e-12)) {
-        RC_ASSERT(listed);
-        ++in;
-      } else if (dist > cut * (1 + 1e-12)) {
-        RC_ASSERT(!listed);
-      } else {
-        in += listed ? 1 : 0;
-      }
+      const bool listed = next < got.size() && got[next] == std::pair(i, j);
+      next += listed ? 1 : 0;
+      missing += (!listed && dist < cut * (1 - 1e-12)) ? 1 : 0;
+      extra += (listed && dist > cut * (1 + 1e-12)) ? 1 : 0;
     }
   }
-  RC_ASSERT(in == got.size());
+  RC_ASSERT(next == got.size());
+  RC_ASSERT(missing == 0u);
+  RC_ASSERT(extra == 0u);
 }
 
 // --- properties --------------------------------------------------------------------------
