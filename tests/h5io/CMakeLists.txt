@@ -8,3 +8,16 @@ vdem_test(NAME test_h5io SOURCES test_h5io.cpp LABELS unit LIBS vdem_sim)
 # Synthetic results in the exact output layout, written through the real writer.
 add_executable(make_fake_results make_fake_results.cpp)
 target_link_libraries(make_fake_results PRIVATE vdem_sim vdem_options)
+
+# The figure and report scripts on generated results (Debian's python3 with matplotlib, h5py,
+# numpy from scripts/install-deps.sh; never a pyenv python).
+find_program(VDEM_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT VDEM_SYSTEM_PYTHON)
+  message(FATAL_ERROR "tests/h5io needs /usr/bin/python3 (run scripts/install-deps.sh)")
+endif()
+add_test(NAME h5io_scripts
+         COMMAND ${CMAKE_COMMAND} -D GENERATOR=$<TARGET_FILE:make_fake_results>
+                 -D PYTHON=${VDEM_SYSTEM_PYTHON} -D SOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -D WORK=${CMAKE_CURRENT_BINARY_DIR}/scripts_work
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/run_scripts.cmake)
+set_tests_properties(h5io_scripts PROPERTIES LABELS unit TIMEOUT 120)

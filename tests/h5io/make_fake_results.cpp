@@ -58,7 +58,7 @@ void write_case(const std::string& folder, const Case& c, std::size_t columns) {
     top = std::max(top, y0[k] + radius[k]);
   }
   const double w = c.punch_width, cx = 0.5 * kBoxWidth;
-  const double amplitude = 0.6 / (1.0 + c.km / 50.0);  // [rad] at 0.25 in, large without K^m
+  const double amplitude = 0.6 / (1.0 + c.km / 25.0);  // [rad] at 0.25 in, large without K^m
   const double skew = 1.0 + 0.3 * u(rng);              // the random packing's asymmetry
 
   auto file = h5::File::create(folder + "/" + c.name + ".h5", /*overwrite=*/true);
@@ -128,13 +128,16 @@ void write_case(const std::string& folder, const Case& c, std::size_t columns) {
       const double s2 = 0.04 * w * w + 0.01;
       double field = -skew * std::exp(-dl * dl / s2) + std::exp(-dr * dr / s2);
       field *= (1.0 + 0.4 * u(rng));
-      field += 0.1 * u(rng) * std::exp(-depth / w);
+      field += 0.1 * u(rng) * std::exp(-depth / w) * (1.0 + 0.5 * skew * (dx < 0));
       if (wedge) field *= 0.05;
       const double growth = d / 0.25;
       rotation[k] = amplitude * growth * field;
       omega[k] = (d > 0 ? amplitude * kSpeed / 0.25 : 0.0) * field * 4.0;
       double x = x0[k], y = y0[k];
-      if (depth > -0.2 && std::abs(dx) < 0.5 * w + depth) y -= d * std::exp(-depth / w);
+      if (wedge)
+        y -= d;  // rigid with the punch
+      else if (depth > -0.2 && std::abs(dx) < 0.5 * w + depth)
+        y -= d * std::exp(-depth / w);
       if (beside) y += 0.6 * d * (1.0 - depth / w) * std::abs(u(rng));
       y = std::min(y, std::abs(dx) < 0.5 * w ? face - radius[k] : y);
       pos[2 * k] = x;
