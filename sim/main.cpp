@@ -1,13 +1,19 @@
 // vdem — the command line: run a scene, run the punch study, run the verification suite.
 #include <CLI/CLI.hpp>
 
+#include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <stdexcept>
 #include <string>
 
 #include "kernels/version.hpp"
+#include "sim/error.hpp"
+#include "sim/run.hpp"
+#include "sim/scene.hpp"
+#include "sim/study.hpp"
 #include "verification/case.hpp"
 
 namespace {
@@ -32,6 +38,35 @@ int verify(const std::string& filter, const std::string& csv, const std::string&
   return 0;
 }
 
+void print_progress(const std::string& label, double t, double indentation, std::size_t step,
+                    std::size_t total, double sps) {
+  const double left = sps > 0 ? double(total - step) / sps : 0;
+  std::fprintf(stderr, "[%s] t = %.4f s, %s %.4f, step %zu/%zu, %.0f steps/s, %.0f s left\n",
+               label.c_str(), t, label == "deposition" ? "max speed" : "indentation", indentation,
+               step, total, sps, left);
+}
+
+void machine_progress(const std::string& label, double t, double indentation, std::size_t step,
+                      std::size_t total, double sps) {
+  if (label == "deposition") return print_progress(label, t, indentation, step, total, sps);
+  std::fprintf(stderr, "PROGRESS %.6g %.6g %zu %zu %.6g\n", t, indentation, step, total, sps);
+}
+
+int run(const std::string& scene_path, vdem::RunOptions o, bool machine) {
+  vdem::install_stop_handlers();
+  const vdem::Scene scene = vdem::load_scene(scene_path);
+  o.progress = machine ? machine_progress : print_progress;
+  const auto r = vdem::run_scene(scene, o);
+  std::printf(
+      "%s: %zu particles, %zu steps in %.2f s (%.0f steps/s, %.1f ns per particle-step); "
+      "max load %.4g lbf; energy residual %.3g (%.2g of the energy turnover); results %s\n",
+      scene.name.c_str(), r.particles, r.steps, r.wall_time_s, r.steps_per_s,
+      r.steps && r.particles ? 1e9 * r.wall_time_s / double(r.steps) / double(r.particles) : 0.0,
+      r.max_load, r.energy_residual,
+      r.energy_scale > 0 ? std::abs(r.energy_residual) / r.energy_scale : 0.0, r.results.c_str());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -39,11 +74,43 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("vdem ") + vdem::version());
   app.require_subcommand(1);
 
-  auto* cmd_verify = app.add_subcommand("verify", "Run the analytic verification suite and print the table");
+  auto* cmd_verify =
+      app.add_subcommand("verify", "Run the analytic verification suite and print the table");
   std::string filter, csv, json;
   cmd_verify->add_option("--case", filter, "Only the cases whose name contains this text");
   cmd_verify->add_option("--csv", csv, "Also write the table as CSV to this file");
   cmd_verify->add_option("--json", json, "Also write the table as JSON to this file");
+
+  auto* cmd_run =
+      app.add_subcommand("run", "Run one scene file (deposition first if it generates particles)");
+  std::string scene_path;
+  vdem::RunOptions ro;
+  cmd_run->add_option("SCENE", scene_path, "Scene file (TOML, see docs/scene_format.md)")
+      ->required();
+  cmd_run->add_option("--out", ro.output_folder,
+                      "Results folder (default: the scene's output.folder)");
+  cmd_run->add_option("--threads", ro.threads,
+                      "Threads (0 = all cores; default: the scene's run.threads)");
+  cmd_run->add_option("--packing", ro.packing,
+                      "Start from this settled packing (HDF5) instead of the scene's particles");
+  cmd_run->add_flag("--overwrite", ro.overwrite, "Replace finished results of the same name");
+  bool machine = false;
+  cmd_run
+      ->add_flag("--machine-progress", machine, "Progress as PROGRESS lines (used by 'vdem study')")
+      ->group("");
+  cmd_run->add_flag("--allow-unstable-dt", ro.allow_unstable_dt,
+                    "Run even when dt exceeds the safety fraction of the critical time step");
+
+  auto* cmd_study = app.add_subcommand(
+      "study",
+      "The paper's punch study: deposition, the seven cases in parallel, figures and report");
+  vdem::StudyOptions so;
+  cmd_study->add_option("--scenes", so.scenes, "Folder of case files (every *.toml but base.toml)");
+  cmd_study->add_option("--out", so.output, "Results folder (default: the scenes' output.folder)");
+  cmd_study->add_option("--jobs", so.jobs, "Cases run at once (0 = all cores)");
+  cmd_study->add_flag("--overwrite", so.overwrite, "Run again cases whose finished results exist");
+  bool no_figures = false;
+  cmd_study->add_flag("--no-figures", no_figures, "Skip the figures and the report");
 
   try {
     app.parse(argc, argv);
@@ -52,6 +119,12 @@ int main(int argc, char** argv) {
   }
   try {
     if (cmd_verify->parsed()) return verify(filter, csv, json);
+    if (cmd_run->parsed()) return run(scene_path, ro, machine);
+    if (cmd_study->parsed()) {
+      so.figures = !no_figures;
+      so.self = std::filesystem::canonical("/proc/self/exe").string();
+      return vdem::run_study(so);
+    }
   } catch (const std::exception& e) {
     std::cerr << "vdem: " << e.what() << "\n";
     return 1;

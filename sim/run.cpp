@@ -1,0 +1,668 @@
+#include "run.hpp"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <random>
+#include <sstream>
+#include <thread>
+#include <variant>
+
+#include "error.hpp"
+#include "h5io.hpp"
+#include "integrators/gear.hpp"
+#include "integrators/symplectic_euler.hpp"
+#include "integrators/velocity_verlet.hpp"
+#include "kernels/version.hpp"
+#include "simulation.hpp"
+
+namespace vdem {
+
+std::atomic<int> stop_signal{0};
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+extern "C" void on_stop(int sig) {
+  stop_signal.store(sig);
+}
+
+void set_masses(Particles& p, const Scene& s) {
+  const double rho = mass_density(s);
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    const double r = p.radius[k];
+    double m, inertia;
+    if (s.mass_model == MassModel::disk) {
+      m = rho * M_PI * r * r * s.thickness;
+      inertia = 0.5 * m * r * r;
+    } else {
+      m = 4.0 / 3.0 * rho * M_PI * r * r * r;
+      inertia = 0.4 * m * r * r;
+    }
+    p.mass[k] = m;
+    p.inv_mass[k] = 1 / m;
+    p.inv_inertia[k] = 1 / inertia;
+  }
+}
+
+// Uniform double in [0, 1) from 53 random bits: the same on every platform, unlike
+// std::uniform_real_distribution.
+double unit(std::mt19937_64& g) {
+  return double(g() >> 11) * 0x1.0p-53;
+}
+
+Particles generate_particles(const GeneratedParticles& gp, const std::string& file) {
+  const double spacing = 2 * gp.radius_max * 1.05;
+  const double w = gp.region[2] - gp.region[0], h = gp.region[3] - gp.region[1];
+  const auto cols = std::size_t(std::floor(w / spacing));
+  const auto rows = std::size_t(std::floor(h / spacing));
+  if (cols * rows < gp.count) {
+    std::ostringstream os;
+    os << file << ": particles.generate.region holds " << cols * rows
+       << " lattice sites of spacing " << spacing << " but count = " << gp.count
+       << ": expected a taller region";
+    throw Error(os.str());
+  }
+  std::mt19937_64 rng(gp.seed);
+  Particles p;
+  p.resize(gp.count);
+  const double jitter = 0.5 * (spacing - 2 * gp.radius_max);
+  for (std::size_t k = 0; k < gp.count; ++k) {
+    const std::size_t row = k / cols, col = k % cols;
+    p.radius[k] = gp.radius_min + (gp.radius_max - gp.radius_min) * unit(rng);
+    p.x[k] = gp.region[0] + spacing * (double(col) + 0.5) + jitter * (2 * unit(rng) - 1);
+    p.y[k] = gp.region[1] + spacing * (double(row) + 0.5) + jitter * (2 * unit(rng) - 1);
+    p.id[k] = std::uint32_t(k);
+  }
+  return p;
+}
+
+Particles from_packing(const std::string& path) {
+  const h5::Packing pk = h5::read_packing(path);
+  Particles p;
+  p.resize(pk.x.size());
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    p.x[k] = pk.x[k];
+    p.y[k] = pk.y[k];
+    p.radius[k] = pk.radius[k];
+    p.id[k] = std::uint32_t(pk.id[k]);
+    if (!pk.vx.empty()) p.vx[k] = pk.vx[k], p.vy[k] = pk.vy[k];
+    if (!pk.omega.empty()) p.omega[k] = pk.omega[k];
+  }
+  return p;
+}
+
+void check_initial(const Particles& p, const Scene& s, const std::string& source,
+                   bool check_overlaps) {
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    if (!(p.radius[k] > 0)) {
+      std::ostringstream os;
+      os << source << ": particle " << k << " has radius " << p.radius[k] << ": expected > 0";
+      throw Error(os.str());
+    }
+    if (!(p.x[k] >= s.domain[0] && p.x[k] <= s.domain[2] && p.y[k] >= s.domain[1] &&
+          p.y[k] <= s.domain[3])) {
+      std::ostringstream os;
+      os << source << ": particle " << k << " at (" << p.x[k] << ", " << p.y[k]
+         << ") is outside domain.box [" << s.domain[0] << ", " << s.domain[1] << ", " << s.domain[2]
+         << ", " << s.domain[3] << "]";
+      throw Error(os.str());
+    }
+  }
+  // Initial overlaps beyond 1% of the smaller radius are almost always an input mistake.
+  if (check_overlaps && p.size() > 1) {
+    double rmax = 0;
+    for (double r : p.radius) rmax = std::max(rmax, r);
+    VerletNeighbors nb(1e-3 * rmax);
+    (void)nb.build(p.x, p.y, p.radius, Box{s.domain[0], s.domain[1], s.domain[2], s.domain[3]});
+    for (const PairIndex q : nb.pairs()) {
+      const double d = std::hypot(p.x[q.i] - p.x[q.j], p.y[q.i] - p.y[q.j]);
+      const double ov = p.radius[q.i] + p.radius[q.j] - d;
+      if (ov > 0.01 * std::min(p.radius[q.i], p.radius[q.j])) {
+        std::ostringstream os;
+        os << source << ": particles " << q.i << " and " << q.j << " overlap by " << ov
+           << " initially: expected at most 1% of the smaller radius";
+        throw Error(os.str());
+      }
+    }
+  }
+}
+
+template <class Model>
+typename Model::Params params_for(const ContactLaw& l) {
+  typename Model::Params p{};
+  p.normal = {l.k_normal, l.unload_ratio};
+  if constexpr (Model::has_tangential) p.tangential = {l.k_tangential, l.friction};
+  if constexpr (Model::has_rolling)
+    p.rolling = {l.k_rolling, l.rolling_friction, l.rolling_lever_scale, l.rolling_lever_fixed};
+  return p;
+}
+
+// The models a scene can map to: what it does not need, it does not run.
+using PairChoice = std::variant<FrictionlessModel, NoRollingModel, PaperModel>;
+using WallChoice = std::variant<NoRollingModel, PaperModel>;
+using StepperChoice = std::variant<SymplecticEuler, VelocityVerlet, Gear4>;
+
+PairChoice choose_pair(const ContactLaw& l) {
+  if (l.k_rolling > 0) return PaperModel{};
+  if (l.friction > 0) return NoRollingModel{};
+  return FrictionlessModel{};
+}
+WallChoice choose_wall(const ContactLaw& w, const ContactLaw& pu, bool rolling) {
+  if (rolling && (w.k_rolling > 0 || pu.k_rolling > 0)) return PaperModel{};
+  return NoRollingModel{};
+}
+StepperChoice choose_stepper(IntegratorKind k) {
+  switch (k) {
+    case IntegratorKind::symplectic_euler: return SymplecticEuler{};
+    case IntegratorKind::gear: return Gear4{};
+    case IntegratorKind::velocity_verlet: break;
+  }
+  return VelocityVerlet{};
+}
+
+std::vector<HalfPlane> make_walls(const Scene& s) {
+  std::vector<HalfPlane> w;
+  for (const Wall& x : s.walls)
+    w.push_back({{x.point[0], x.point[1]}, {x.normal[0], x.normal[1]}, Vec2::Zero()});
+  return w;
+}
+
+template <class PM, class WM>
+typename Simulation<PM, WM>::Config make_config(const Scene& s, const ContactLaw& pp,
+                                                const ContactLaw& pw, const ContactLaw& pu,
+                                                double dt, double mean_radius) {
+  typename Simulation<PM, WM>::Config c;
+  c.pair = params_for<PM>(pp);
+  c.wall = params_for<WM>(pw);
+  c.punch = params_for<WM>(pu);
+  c.gravity = {s.gravity[0], s.gravity[1]};
+  c.dt = dt;
+  c.skin = s.skin > 0 ? s.skin : 0.4 * mean_radius;
+  c.domain = Box{s.domain[0], s.domain[1], s.domain[2], s.domain[3]};
+  c.max_overlap_ratio = s.max_overlap_fraction;
+  return c;
+}
+
+double mean_radius(const Particles& p) {
+  double sum = 0;
+  for (double r : p.radius) sum += r;
+  return p.size() ? sum / double(p.size()) : 1;
+}
+
+void set_threads(const Scene& s, const RunOptions& o) {
+  const int t = o.threads >= 0 ? o.threads : s.threads;
+  omp_set_num_threads(t > 0 ? t : int(std::max(1u, std::thread::hardware_concurrency())));
+}
+
+std::uint64_t fnv1a(const std::string& text) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
+  return h;
+}
+
+void write_law(h5::File& f, const std::string& obj, const std::string& pre, const ContactLaw& l) {
+  f.attribute(obj, pre + "k_normal", l.k_normal);
+  f.attribute(obj, pre + "unload_ratio", l.unload_ratio);
+  f.attribute(obj, pre + "k_tangential", l.k_tangential);
+  f.attribute(obj, pre + "friction", l.friction);
+  f.attribute(obj, pre + "k_rolling", l.k_rolling);
+  f.attribute(obj, pre + "rolling_friction", l.rolling_friction);
+  f.attribute(obj, pre + "rolling_lever_scale", l.rolling_lever_scale);
+  f.attribute(obj, pre + "rolling_lever_fixed", l.rolling_lever_fixed);
+}
+
+// Kinematic state of the settled bed: largest speed of any point of any disk.
+double max_point_speed(const Particles& p) {
+  double m = 0;
+  for (std::size_t k = 0; k < p.size(); ++k)
+    m = std::max(m, std::hypot(p.vx[k], p.vy[k]) + std::abs(p.omega[k]) * p.radius[k]);
+  return m;
+}
+
+template <class PM, class WM, class Stepper>
+std::string deposit_with(const Scene& s, const RunOptions& o, Particles p,
+                         const std::string& path) {
+  const ContactLaw pp = s.deposition.particle_particle.value_or(s.particle_particle);
+  const ContactLaw pw = s.deposition.particle_wall.value_or(s.particle_wall);
+  const double dt = s.deposition.dt > 0 ? s.deposition.dt : s.dt;
+  auto cfg = make_config<PM, WM>(s, pp, pw, pw, dt, mean_radius(p));
+  cfg.local_damping = s.deposition.local_damping;
+  Simulation<PM, WM> sim(std::move(p), make_walls(s), std::nullopt, cfg);
+  Stepper stepper;
+  stepper.initialize(sim, 0.0);
+  const auto check =
+      std::max<std::size_t>(1, std::size_t(std::llround(s.deposition.check_every / dt)));
+  const auto max_steps = std::size_t(std::ceil(s.deposition.max_time / dt));
+  const auto start = Clock::now();
+  auto last = start;
+  std::size_t step = 0;
+  bool settled = false;
+  double speed = 0;
+  while (step < max_steps) {
+    stepper.step(sim, double(step) * dt, dt);
+    ++step;
+    if (stop_signal.load())
+      throw Error("deposition interrupted by signal " + std::to_string(stop_signal.load()) +
+                  ": no packing written");
+    if (step % check == 0) {
+      speed = max_point_speed(sim.particles());
+      if (speed < s.deposition.speed_tolerance) {
+        settled = true;
+        break;
+      }
+      const auto now = Clock::now();
+      if (o.progress && now - last > std::chrono::seconds(1)) {
+        last = now;
+        const double el = std::chrono::duration<double>(now - start).count();
+        o.progress("deposition", double(step) * dt, speed, step, max_steps, double(step) / el);
+      }
+    }
+  }
+  const double wall = std::chrono::duration<double>(Clock::now() - start).count();
+  const Particles& q = sim.particles();
+  const EnergyLedger e = sim.ledger();
+  h5::Packing pk;
+  pk.x = q.x;
+  pk.y = q.y;
+  pk.radius = q.radius;
+  pk.id.assign(q.id.begin(), q.id.end());
+  pk.vx = q.vx;
+  pk.vy = q.vy;
+  pk.omega = q.omega;
+  pk.attributes["deposition_key"] = deposition_key(s);
+  pk.attributes["seed"] = std::int64_t(s.generate ? s.generate->seed : 0);
+  pk.attributes["settled"] = std::int64_t(settled);
+  pk.attributes["settle_criterion"] =
+      std::string("max over disks of |v| + |omega| R < speed_tolerance");
+  pk.attributes["speed_tolerance"] = s.deposition.speed_tolerance;
+  pk.attributes["final_max_speed"] = speed;
+  pk.attributes["final_kinetic_energy"] = e.kinetic;
+  pk.attributes["simulated_time"] = double(step) * dt;
+  pk.attributes["steps"] = std::int64_t(step);
+  pk.attributes["wall_time_s"] = wall;
+  pk.attributes["local_damping"] = s.deposition.local_damping;
+  pk.attributes["vdem_version"] = std::string(version());
+  h5::write_packing(path, pk, true);
+  std::fprintf(
+      stderr,
+      "deposition: %s after %.3f s simulated (%zu steps, %.1f s wall): max speed %.3g in/s "
+      "(tolerance %.3g), kinetic energy %.3g; packing %s\n",
+      settled ? "settled" : "NOT settled (max_time reached)", double(step) * dt, step, wall, speed,
+      s.deposition.speed_tolerance, e.kinetic, path.c_str());
+  return path;
+}
+
+struct Observer {
+  h5::File& file;
+  void series(std::int64_t step, double t, double load, double indentation, const EnergyLedger& e) {
+    file.append("/observables/load", step, t, load, "lbf");
+    file.append("/observables/indentation", step, t, indentation, "in");
+    file.append("/observables/kinetic", step, t, e.kinetic, "lbf*in");
+    file.append("/observables/potential", step, t, e.potential, "lbf*in");
+    file.append("/observables/stored_normal", step, t, e.stored.normal, "lbf*in");
+    file.append("/observables/stored_tangential", step, t, e.stored.tangential, "lbf*in");
+    file.append("/observables/stored_rolling", step, t, e.stored.rolling, "lbf*in");
+    file.append("/observables/dissipated_normal", step, t, e.dissipated.normal, "lbf*in");
+    file.append("/observables/dissipated_sliding", step, t, e.dissipated.sliding, "lbf*in");
+    file.append("/observables/dissipated_rolling", step, t, e.dissipated.rolling, "lbf*in");
+    file.append("/observables/work_punch", step, t, e.work_punch, "lbf*in");
+    file.append("/observables/work_walls", step, t, e.work_walls, "lbf*in");
+    file.append("/observables/residual", step, t, e.balance_residual(), "lbf*in");
+  }
+  template <class Sim>
+  void snapshot(const Sim& sim, std::int64_t step, double t, double indentation, bool contacts) {
+    const Particles& p = sim.particles();
+    const std::size_t n = p.size();
+    std::vector<double> pos(2 * n), vel(2 * n);
+    std::vector<std::int64_t> id(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      pos[2 * k] = p.x[k], pos[2 * k + 1] = p.y[k];
+      vel[2 * k] = p.vx[k], vel[2 * k + 1] = p.vy[k];
+      id[k] = p.id[k];
+    }
+    file.append("/particles/disks/position", step, t, pos, {n, 2}, "in");
+    file.append("/particles/disks/velocity", step, t, vel, {n, 2}, "in/s");
+    file.append("/particles/disks/omega", step, t, p.omega, {n}, "rad/s");
+    file.append("/particles/disks/rotation", step, t, p.angle, {n}, "rad");
+    file.append("/particles/disks/id", step, t, id, {n}, "1");
+    file.append("/particles/disks/indentation", step, t, indentation, "in");
+    if (contacts) {
+      const auto rec = sim.contact_records();
+      std::vector<std::int64_t> ci, cj;
+      std::vector<double> fn, ft;
+      for (const auto& r : rec) {
+        ci.push_back(std::int64_t(p.id[std::size_t(r.i)]));
+        cj.push_back(r.j >= 0 ? std::int64_t(p.id[std::size_t(r.j)]) : r.j);
+        fn.push_back(r.normal_force);
+        ft.push_back(r.tangential_force);
+      }
+      file.contacts(step, t, indentation, ci, cj, fn, ft);
+    }
+    file.flush();
+  }
+};
+
+template <class PM, class WM, class Stepper>
+RunSummary run_with(const Scene& s, const RunOptions& o, Particles p, const std::string& packing) {
+  const std::string folder = o.output_folder.empty() ? s.output.folder : o.output_folder;
+  std::error_code ec;
+  fs::create_directories(folder, ec);
+  if (ec) throw Error("output folder '" + folder + "' cannot be created: " + ec.message());
+  const std::string path = (fs::path(folder) / (s.name + ".h5")).string();
+  h5::File file = h5::File::create(path, o.overwrite || s.output.overwrite);
+
+  const double rmean = mean_radius(p);
+  auto cfg =
+      make_config<PM, WM>(s, s.particle_particle, s.particle_wall, s.particle_punch, s.dt, rmean);
+  std::optional<PunchBody> punch;
+  if (s.punch) {
+    PunchBody b;
+    b.width = s.punch->width;
+    b.height = s.punch->height;
+    b.centre_x = s.punch->centre_x;
+    b.velocity = {s.punch->velocity[0], s.punch->velocity[1]};
+    b.bottom0 = s.punch->bottom ? *s.punch->bottom
+                                : Simulation<PM, WM>::touching_bottom(p, b.centre_x, b.width);
+    if (!std::isfinite(b.bottom0))
+      throw Error(s.file + ": punch.bottom is unset and no particle lies under the punch to touch");
+    punch = b;
+  }
+  std::fill(p.angle.begin(), p.angle.end(), 0.0);  // rotation is counted from the start of the run
+  const std::size_t n = p.size();
+
+  // Parameters and geometry, before the first step: an interrupted file still says what it was.
+  file.attribute("/parameters", "scene_text", s.text);
+  file.attribute("/parameters", "scene_file", s.file);
+  file.attribute("/parameters", "name", s.name);
+  file.attribute("/parameters", "packing", packing);
+  file.attribute("/parameters", "dt", s.dt);
+  file.attribute("/parameters", "duration", s.duration);
+  file.attribute("/parameters", "integrator", std::string(to_string(s.integrator)));
+  file.attribute("/parameters", "particles", std::int64_t(n));
+  file.attribute("/parameters", "density_mass", mass_density(s));
+  file.attribute("/parameters", "mass_model",
+                 std::string(s.mass_model == MassModel::disk ? "disk" : "sphere"));
+  file.attribute("/parameters", "gravity_y", s.gravity[1]);
+  file.attribute("/parameters", "skin", cfg.skin);
+  write_law(file, "/parameters", "pp_", s.particle_particle);
+  write_law(file, "/parameters", "pw_", s.particle_wall);
+  write_law(file, "/parameters", "punch_", s.particle_punch);
+  file.attribute("/parameters", "vdem_version", std::string(version()));
+  h5::Geometry geo;
+  geo.box_left = s.domain[0];
+  geo.box_bottom = s.domain[1];
+  geo.box_width = s.domain[2] - s.domain[0];
+  if (punch) {
+    geo.punch_width = punch->width;
+    geo.punch_height = punch->height;
+    geo.punch_center_x = punch->centre_x;
+    geo.punch_bottom_y0 = punch->bottom0;
+    file.attribute("/parameters", "punch_velocity_y", punch->velocity.y());
+  }
+  file.geometry(geo);
+  file.write("/particles/disks/radius", p.radius, {n}, "in");
+
+  Simulation<PM, WM> sim(std::move(p), make_walls(s), punch, cfg);
+  Stepper stepper;
+  stepper.initialize(sim, 0.0);
+  sim.prime_history();
+  sim.reset_ledger();
+  Observer obs{file};
+  const double dt = s.dt;
+  const auto total = std::size_t(std::llround(s.duration / dt));
+  const auto observe =
+      std::max<std::size_t>(1, std::size_t(std::llround(s.output.observe_every / dt)));
+  const auto periodic =
+      s.output.snapshot_every > 0
+          ? std::max<std::size_t>(1, std::size_t(std::llround(s.output.snapshot_every / dt)))
+          : std::size_t(0);
+  std::vector<double> targets = s.output.snapshot_indentations;
+  std::sort(targets.begin(), targets.end());
+  std::size_t next_target = 0;
+  auto indentation = [&](double t) { return punch ? -punch->offset(t).y() : 0.0; };
+  obs.series(0, 0, sim.punch_load(), 0, sim.ledger());
+  double max_load = 0;
+  const auto start = Clock::now();
+  auto last = start;
+  std::size_t step = 0;
+  try {
+    while (step < total) {
+      stepper.step(sim, double(step) * dt, dt);
+      ++step;
+      const double t = double(step) * dt;
+      const double ind = indentation(t);
+      max_load = std::max(max_load, sim.punch_load());
+      if (step % observe == 0 || step == total)
+        obs.series(std::int64_t(step), t, sim.punch_load(), ind, sim.ledger());
+      bool snap = periodic && step % periodic == 0;
+      while (next_target < targets.size() && ind >= targets[next_target] - 1e-12) {
+        snap = true;
+        ++next_target;
+      }
+      if (snap) obs.snapshot(sim, std::int64_t(step), t, ind, s.output.contacts);
+      if (stop_signal.load()) {
+        const std::string why =
+            "signal " + std::to_string(stop_signal.load()) + " at step " + std::to_string(step);
+        obs.snapshot(sim, std::int64_t(step), t, ind, false);
+        const std::string kept = file.interrupt(why);
+        throw Error("run '" + s.name + "' interrupted (" + why +
+                    "); everything recorded so far is in " + kept);
+      }
+      const auto now = Clock::now();
+      if (o.progress && now - last > std::chrono::seconds(1)) {
+        last = now;
+        const double el = std::chrono::duration<double>(now - start).count();
+        o.progress(s.name, t, ind, step, total, double(step) / el);
+      }
+    }
+  } catch (const Error& e) {
+    if (file.is_open()) {
+      // The last good state is the previous step: what was recorded stays, marked as failed.
+      (void)file.interrupt(e.what());
+    }
+    throw;
+  }
+  const double wall = std::chrono::duration<double>(Clock::now() - start).count();
+  const EnergyLedger e = sim.ledger();
+  RunSummary sum;
+  sum.steps = step;
+  sum.wall_time_s = wall;
+  sum.steps_per_s = wall > 0 ? double(step) / wall : 0;
+  sum.energy_residual = e.balance_residual();
+  sum.energy_scale =
+      std::abs(e.work_punch) + e.dissipated.total() + std::abs(e.kinetic) + e.stored.total();
+  sum.max_load = max_load;
+  sum.particles = n;
+  file.attribute("/", "wall_time_s", wall);
+  file.attribute("/", "steps", std::int64_t(step));
+  file.attribute("/", "steps_per_s", sum.steps_per_s);
+  file.attribute("/", "threads", std::int64_t(omp_get_max_threads()));
+  file.attribute("/", "rebuilds", std::int64_t(sim.stats().rebuilds));
+  file.attribute("/", "energy_residual", sum.energy_residual);
+  file.attribute("/", "energy_scale", sum.energy_scale);
+  sum.results = file.finish();
+  h5::write_xdmf(sum.results, (fs::path(sum.results).replace_extension(".xdmf")).string());
+  return sum;
+}
+
+template <class F>
+auto dispatch(const Scene& s, const ContactLaw& pp, const ContactLaw& pw, const ContactLaw& pu,
+              F&& f) {
+  return std::visit([&](auto pm, auto wm, auto st) { return f(pm, wm, st); }, choose_pair(pp),
+                    choose_wall(pw, pu, s.rolling_at_walls), choose_stepper(s.integrator));
+}
+
+}  // namespace
+
+std::string deposition_key(const Scene& s) {
+  std::ostringstream os;
+  os.precision(17);
+  const auto law = [&](const ContactLaw& l) {
+    os << l.k_normal << ' ' << l.unload_ratio << ' ' << l.k_tangential << ' ' << l.friction << ' '
+       << l.k_rolling << ' ' << l.rolling_friction << ' ' << l.rolling_lever_scale << ' '
+       << l.rolling_lever_fixed << ';';
+  };
+  if (s.generate) {
+    const auto& g = *s.generate;
+    os << g.count << ' ' << g.radius_min << ' ' << g.radius_max << ' ' << g.seed << ' '
+       << g.region[0] << ' ' << g.region[1] << ' ' << g.region[2] << ' ' << g.region[3] << ';';
+  }
+  os << int(s.mass_model) << ' ' << mass_density(s) << ' ' << s.thickness << ';';
+  for (double d : s.domain) os << d << ' ';
+  for (const Wall& w : s.walls)
+    os << w.point[0] << ' ' << w.point[1] << ' ' << w.normal[0] << ' ' << w.normal[1] << ';';
+  os << s.gravity[0] << ' ' << s.gravity[1] << ';' << int(s.integrator) << ' ' << s.skin << ';';
+  const auto& d = s.deposition;
+  os << d.local_damping << ' ' << d.dt << ' ' << (d.dt > 0 ? d.dt : s.dt) << ' ' << d.max_time
+     << ' ' << d.speed_tolerance << ' ' << d.check_every << ';';
+  law(d.particle_particle.value_or(s.particle_particle));
+  law(d.particle_wall.value_or(s.particle_wall));
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(fnv1a(os.str())));
+  return buf;
+}
+
+std::string deposit(const Scene& s, const RunOptions& o, const std::string& path) {
+  if (!s.generate) throw Error(s.file + ": deposition needs [particles.generate]");
+  const std::string key = deposition_key(s);
+  if (fs::exists(path)) {
+    try {
+      const h5::Reader r = h5::Reader::open(path);
+      if (r.has_attribute("/parameters", "deposition_key") &&
+          r.attribute_string("/parameters", "deposition_key") == key) {
+        std::fprintf(stderr, "deposition: reusing %s (same deposition key %s)\n", path.c_str(),
+                     key.c_str());
+        return path;
+      }
+    } catch (const Error& e) {
+      std::fprintf(stderr, "deposition: %s is unusable (%s); depositing again\n", path.c_str(),
+                   e.what());
+    }
+  }
+  Particles p = generate_particles(*s.generate, s.file);
+  set_masses(p, s);
+  check_initial(p, s, s.file + " (generated particles)", true);
+  set_threads(s, o);
+  const ContactLaw pp = s.deposition.particle_particle.value_or(s.particle_particle);
+  const ContactLaw pw = s.deposition.particle_wall.value_or(s.particle_wall);
+  return dispatch(s, pp, pw, pw, [&](auto pm, auto wm, auto st) {
+    return deposit_with<decltype(pm), decltype(wm), decltype(st)>(s, o, std::move(p), path);
+  });
+}
+
+Particles scene_particles(const Scene& s, const RunOptions& o, std::string* packing_used) {
+  Particles p;
+  std::string source = s.file;
+  if (!o.packing.empty() || !s.packing.empty()) {
+    const std::string path = !o.packing.empty() ? o.packing : s.packing;
+    p = from_packing(path);
+    source = path;
+    if (packing_used) *packing_used = path;
+  } else if (s.generate) {
+    const std::string folder = o.output_folder.empty() ? s.output.folder : o.output_folder;
+    std::error_code ec;
+    fs::create_directories(folder, ec);
+    if (ec) throw Error("output folder '" + folder + "' cannot be created: " + ec.message());
+    const std::string path = (fs::path(folder) / ("packing-" + deposition_key(s) + ".h5")).string();
+    deposit(s, o, path);
+    p = from_packing(path);
+    source = path;
+    if (packing_used) *packing_used = path;
+  } else {
+    p.resize(s.particles.size());
+    for (std::size_t k = 0; k < s.particles.size(); ++k) {
+      const ExplicitParticle& e = s.particles[k];
+      p.x[k] = e.position[0], p.y[k] = e.position[1];
+      p.vx[k] = e.velocity[0], p.vy[k] = e.velocity[1];
+      p.omega[k] = e.omega;
+      p.radius[k] = e.radius;
+      p.id[k] = std::uint32_t(k);
+    }
+  }
+  set_masses(p, s);
+  // A settled packing carries self-weight overlaps by design; only user-placed particles are
+  // checked for overlaps.
+  check_initial(p, s, source, source == s.file);
+  return p;
+}
+
+StabilityReport stability_report(const Scene& s, const Particles& p) {
+  StabilityReport r;
+  double rmin = std::numeric_limits<double>::infinity();
+  std::size_t kmin = 0;
+  for (std::size_t k = 0; k < p.size(); ++k)
+    if (p.radius[k] < rmin) rmin = p.radius[k], kmin = k;
+  if (p.size() == 0) return r;
+  const double im = p.inv_mass[kmin], ii = p.inv_inertia[kmin];
+  const auto stiff = [](const ContactLaw& l, double r_eff, bool rolling) {
+    PairStiffness k;
+    k.k_normal = l.k_normal;
+    k.unload_ratio = l.unload_ratio;
+    k.k_tangential = l.friction > 0 ? l.k_tangential : 0;
+    k.k_rolling = rolling ? l.k_rolling : 0;
+    k.rolling_lever = l.rolling_lever_scale * r_eff + l.rolling_lever_fixed;
+    return k;
+  };
+  const PairInertia pair{im, im, ii, ii, rmin, rmin};
+  r.pair = critical_dt(stiff(s.particle_particle, rmin / 2, true), pair);
+  r.pair_dense =
+      critical_dt(stiff(s.particle_particle, rmin / 2, true), pair, r.contacts_per_particle);
+  const PairInertia wall{im, 0, ii, 0, rmin, 0};
+  r.wall = critical_dt(stiff(s.particle_wall, rmin, s.rolling_at_walls), wall);
+  return r;
+}
+
+std::string format_stability(const StabilityReport& r, double dt, double safety) {
+  std::ostringstream os;
+  os.precision(4);
+  auto row = [&](const char* mode, double a, double b, double c) {
+    os << "  " << mode << ": pair " << a << " s, dense " << b << " s, wall " << c << " s\n";
+  };
+  os << "critical time step (2/omega, smallest disk; dense = " << r.contacts_per_particle
+     << " contacts per disk):\n";
+  row("normal loading  ", r.pair.normal_loading, r.pair_dense.normal_loading,
+      r.wall.normal_loading);
+  row("normal unloading", r.pair.normal_unloading, r.pair_dense.normal_unloading,
+      r.wall.normal_unloading);
+  row("tangential      ", r.pair.tangential, r.pair_dense.tangential, r.wall.tangential);
+  row("rolling         ", r.pair.rolling, r.pair_dense.rolling, r.wall.rolling);
+  os << "  dt = " << dt << " s is " << dt / r.limit() << " of the dense limit " << r.limit()
+     << " s (" << to_string(r.pair_dense.limiting_mode()) << "); safety fraction " << safety
+     << "\n";
+  return os.str();
+}
+
+RunSummary run_scene(const Scene& s, const RunOptions& o) {
+  std::string packing;
+  Particles p = scene_particles(s, o, &packing);
+  const StabilityReport st = stability_report(s, p);
+  std::fputs(format_stability(st, s.dt, s.dt_safety).c_str(), stderr);
+  if (s.dt > s.dt_safety * st.limit() && !(s.allow_unstable_dt || o.allow_unstable_dt)) {
+    std::ostringstream os;
+    os.precision(4);
+    os << s.file << ": run.dt = " << s.dt << " s exceeds dt_safety (" << s.dt_safety
+       << ") x the critical time step " << st.limit() << " s, limited by "
+       << to_string(st.pair_dense.limiting_mode())
+       << ": expected dt <= " << s.dt_safety * st.limit()
+       << " s (or run.allow_unstable_dt = true / --allow-unstable-dt to run anyway)";
+    throw Error(os.str());
+  }
+  set_threads(s, o);
+  return dispatch(
+      s, s.particle_particle, s.particle_wall, s.particle_punch, [&](auto pm, auto wm, auto st2) {
+        return run_with<decltype(pm), decltype(wm), decltype(st2)>(s, o, std::move(p), packing);
+      });
+}
+
+void install_stop_handlers() {
+  std::signal(SIGINT, on_stop);
+  std::signal(SIGTERM, on_stop);
+}
+
+}  // namespace vdem

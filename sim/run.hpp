@@ -1,0 +1,62 @@
+// vdem — running a scene: particles from a list, a packing or a deposition; the punch run with
+// its observations, snapshots and energy ledger; the HDF5 results.
+#pragma once
+
+#include <atomic>
+#include <functional>
+#include <string>
+
+#include "contact/critical_dt.hpp"
+#include "particles.hpp"
+#include "scene.hpp"
+
+namespace vdem {
+
+struct RunOptions {
+  std::string output_folder;  // overrides scene.output.folder when not empty
+  int threads = -1;           // -1: the scene's setting
+  bool overwrite = false;     // replace finished results
+  bool allow_unstable_dt = false;
+  std::string packing;  // use this packing file instead of the scene's particle source
+  // Called about once a second: label, simulated time, indentation, steps done, steps total,
+  // steps per second.
+  std::function<void(const std::string&, double, double, std::size_t, std::size_t, double)>
+      progress;
+};
+
+struct RunSummary {
+  std::string results;  // the HDF5 file written
+  std::size_t steps = 0;
+  double wall_time_s = 0;
+  double steps_per_s = 0;
+  double energy_residual = 0;  // final balance residual [F L]
+  double energy_scale = 0;     // |work of the punch| + |dissipated|, to judge the residual
+  double max_load = 0;         // [F]
+  std::size_t particles = 0;
+};
+
+struct StabilityReport {
+  CriticalDt pair, pair_dense, wall;  // smallest pair, dense packing (6 contacts), disk-wall
+  double contacts_per_particle = 6;
+  [[nodiscard]] double limit() const noexcept { return pair_dense.min(); }
+};
+
+// Particles of a scene (list, packing file, or generated and deposited), with masses set from the
+// mass model. `deposited_from` reports the packing file used or written, when any.
+[[nodiscard]] Particles scene_particles(const Scene& s, const RunOptions& o,
+                                        std::string* packing_used = nullptr);
+[[nodiscard]] StabilityReport stability_report(const Scene& s, const Particles& p);
+[[nodiscard]] std::string format_stability(const StabilityReport& r, double dt, double safety);
+
+// Deposit the scene's generated particles under gravity until settled; write the packing to
+// `packing_path` (reused when it exists with the same deposition key). Returns the path.
+std::string deposit(const Scene& s, const RunOptions& o, const std::string& packing_path);
+[[nodiscard]] std::string deposition_key(const Scene& s);
+
+RunSummary run_scene(const Scene& s, const RunOptions& o);
+
+// Set by SIGINT/SIGTERM: the time loop stops at the next step, keeps what it recorded and says so.
+extern std::atomic<int> stop_signal;
+void install_stop_handlers();
+
+}  // namespace vdem
