@@ -5,6 +5,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -123,6 +124,8 @@ struct CollisionErrors {
   double duration_error = 0;     // mean |t_c - analytic| / analytic over the phases
   double restitution_max = 0;    // largest of the phases
   double duration_max = 0;
+  double restitution_mean = 0;  // mean measured e [-]
+  double duration_mean = 0;     // mean measured t_c [T]
 };
 
 template <class Stepper>
@@ -134,6 +137,8 @@ template <class Stepper>
   for (int k = 0; k < phases; ++k) {
     const CollisionOutcome o = run_collision<Stepper>(c, dt, rng.next());
     const double er = std::abs(o.restitution - e0) / e0, et = std::abs(o.duration - tc) / tc;
+    e.restitution_mean += o.restitution / phases;
+    e.duration_mean += o.duration / phases;
     e.restitution_error += er / phases;
     e.duration_error += et / phases;
     e.restitution_max = std::max(e.restitution_max, er);
@@ -242,6 +247,110 @@ template <class Stepper>
     (grows_without_bound<Stepper>(a, mid, steps) ? hi : lo) = mid;
   }
   return 0.5 * (lo + hi);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Independent linear analysis (plain loops, no library eigen-solver).
+using Matrix = std::vector<std::vector<double>>;
+
+// Largest eigenvalue of a symmetric matrix by cyclic Jacobi rotations (plain loops: small and
+// independent of any library eigen-solver).
+[[nodiscard]] inline double symmetric_max_eigenvalue(Matrix a) {
+  const std::size_t n = a.size();
+  for (int sweep = 0; sweep < 100; ++sweep) {
+    double off = 0;
+    for (std::size_t p = 0; p < n; ++p)
+      for (std::size_t q = p + 1; q < n; ++q) off += a[p][q] * a[p][q];
+    if (off < 1e-30) break;
+    for (std::size_t p = 0; p < n; ++p)
+      for (std::size_t q = p + 1; q < n; ++q) {
+        if (a[p][q] == 0) continue;
+        const double theta = (a[q][q] - a[p][p]) / (2 * a[p][q]);
+        const double t = (theta >= 0 ? 1 : -1) / (std::abs(theta) + std::sqrt(theta * theta + 1));
+        const double c = 1 / std::sqrt(t * t + 1), s = t * c;
+        for (std::size_t k = 0; k < n; ++k) {  // columns p, q
+          const double akp = a[k][p], akq = a[k][q];
+          a[k][p] = c * akp - s * akq;
+          a[k][q] = s * akp + c * akq;
+        }
+        for (std::size_t k = 0; k < n; ++k) {  // rows p, q
+          const double apk = a[p][k], aqk = a[q][k];
+          a[p][k] = c * apk - s * aqk;
+          a[q][k] = s * apk + c * aqk;
+        }
+      }
+  }
+  double m = a[0][0];
+  for (std::size_t i = 1; i < n; ++i) m = std::max(m, a[i][i]);
+  return m;
+}
+
+// Spectral radius of a small square matrix by Gelfand's formula, rho = lim |A^N|^(1/N), with
+// N = 2^60 reached by repeated normalised squaring.
+[[nodiscard]] inline double spectral_radius(Matrix a) {
+  const std::size_t n = a.size();
+  double log_scale = 0;  // A^(2^k) = exp(log_scale) * a, |a|_max = 1
+  for (int k = 0; k <= 60; ++k) {
+    double norm = 0;
+    for (auto& row : a)
+      for (double x : row) norm = std::max(norm, std::abs(x));
+    for (auto& row : a)
+      for (double& x : row) x /= norm;
+    log_scale += std::log(norm) / std::ldexp(1.0, k);  // accumulated log rho estimate
+    if (k == 60) break;
+    Matrix b(n, std::vector<double>(n, 0.0));
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t l = 0; l < n; ++l)
+        for (std::size_t j = 0; j < n; ++j) b[i][j] += a[i][l] * a[l][j];
+    a = b;
+  }
+  return std::exp(log_scale);
+}
+
+// Highest angular frequency of the linearised network about equilibrium: K = sum over closed
+// contacts of K n n^T - (f/d)(I - n n^T) (the second term: a compressed contact softens the
+// transverse direction), restricted to free DOFs, divided by the (common) disk mass.
+[[nodiscard]] inline double network_max_omega(const PackedAssembly& a) {
+  const std::size_t n = a.disks.size();
+  std::vector<int> index(n, -1);
+  int dof = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (!a.disks[i].fixed) index[i] = 2 * dof++;
+  Matrix k(2 * dof, std::vector<double>(2 * dof, 0.0));
+  auto add = [&](int r, int c, const double(&b)[2][2], double sign) {
+    if (r < 0 || c < 0) return;
+    for (int p = 0; p < 2; ++p)
+      for (int q = 0; q < 2; ++q) k[r + p][c + q] += sign * b[p][q] / a.disks[0].mass;
+  };
+  for (auto [i, j] : a.pairs) {
+    const Vec2 d = a.equilibrium[i] - a.equilibrium[j];
+    const double dist = d.norm();
+    const double overlap = a.disks[i].radius + a.disks[j].radius - dist;
+    if (overlap <= 0) continue;
+    const double nx = d.x() / dist, ny = d.y() / dist, soft = a.k * overlap / dist;
+    const double b[2][2] = {{a.k * nx * nx - soft * (1 - nx * nx), (a.k + soft) * nx * ny},
+                            {(a.k + soft) * nx * ny, a.k * ny * ny - soft * (1 - ny * ny)}};
+    add(index[i], index[i], b, 1);
+    add(index[j], index[j], b, 1);
+    add(index[i], index[j], b, -1);
+    add(index[j], index[i], b, -1);
+  }
+  return std::sqrt(symmetric_max_eigenvalue(k));
+}
+
+// log of the spectral radius of K-value Gear's amplification matrix for q'' = -q at h = omega dt,
+// built by hand in the scaled Nordsieck form r_k = h^k/k! q^(k): r_pred = P r (Pascal),
+// residual = -(h^2/2) r0_pred - r2_pred, r = r_pred + c residual.
+template <int K>
+[[nodiscard]] double gear_log_radius(const std::array<double, K>& c, double h) {
+  Matrix p(K, std::vector<double>(K, 0.0));
+  for (int i = 0; i < K; ++i)
+    for (int j = i; j < K; ++j)
+      p[i][j] = std::tgamma(j + 1) / (std::tgamma(i + 1) * std::tgamma(j - i + 1));
+  Matrix a = p;  // (I + c e^T) P with e^T r = -(h^2/2) r_0 - r_2
+  for (int i = 0; i < K; ++i)
+    for (int j = 0; j < K; ++j) a[i][j] += c[i] * (-0.5 * h * h * p[0][j] - p[2][j]);
+  return std::log(spectral_radius(a));
 }
 
 }  // namespace vdem::studies
