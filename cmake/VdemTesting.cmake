@@ -9,7 +9,9 @@ function(vdem_test)
   add_executable(${T_NAME} ${T_SOURCES})
   target_link_libraries(${T_NAME} PRIVATE vdem::vdem vdem_options GTest::gtest GTest::gtest_main
                         rapidcheck rapidcheck_gtest ${T_LIBS})
+  # A list inside PROPERTIES must keep its semicolons escaped, or only the first label survives.
+  string(REPLACE ";" "\\;" _labels "${T_LABELS}")
   gtest_discover_tests(${T_NAME} DISCOVERY_MODE PRE_TEST
-                       PROPERTIES LABELS "${T_LABELS}"
+                       PROPERTIES LABELS "${_labels}"
                        WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endfunction()
