@@ -17,10 +17,10 @@ namespace vdem {
 struct RollingSpring {
   static constexpr bool enabled = true;
   struct Params {
-    double k_rolling = 0;       // K^m [F/rad]
-    double friction = 0;        // tan(phi_m) [-], >= 0
-    double lever_scale = 1;     // [-] L = lever_scale R* + lever_fixed
-    double lever_fixed = 0;     // [L]
+    double k_rolling = 0;    // K^m [F/rad]
+    double friction = 0;     // tan(phi_m) [-], >= 0
+    double lever_scale = 1;  // [-] L = lever_scale R* + lever_fixed
+    double lever_fixed = 0;  // [L]
     [[nodiscard]] std::string validate() const {
       if (auto m = require_positive("k_rolling", k_rolling); !m.empty()) return m;
       if (auto m = require_non_negative("rolling_friction (tan phi_m)", friction); !m.empty())
@@ -51,8 +51,8 @@ struct RollingSpring {
     const double lever = p.lever(r_eff);
     const CappedSpring c =
         capped_increment(s.moment, -p.k_rolling * omega_rel * dt, p.friction * normal_force);
-    // Torque spring L m_c with stiffness K^m L: its energy is L m_c^2 / (2 K^m).
-    return {lever * c.value, {c.value}, 0.5 * lever * c.excess_sq / p.k_rolling};
+    // Torque spring L m_c with stiffness K^m L: its energies are L times those of m_c / K^m.
+    return {lever * c.value, {c.value}, lever * c.dissipated_k / p.k_rolling};
   }
 
   [[nodiscard]] static constexpr double stored_energy(const Params& p, State s,

@@ -12,15 +12,26 @@
 namespace vdem {
 
 // Return mapping of an incremental capped spring, shared by the sliding and the rolling laws.
+// `dissipated_k` is k times the energy lost to slip in the step (divide by the spring's stiffness
+// k). Within the step the cap is taken to move linearly and the displacement to grow linearly, so
+// the energy is exact in both analytic limits:
+//  - sliding at a constant cap c by a slip s (in force units, s = |trial - value|): c s / k;
+//  - a cap that shrinks from c_old to c at fixed displacement: (c_old^2 - c^2) / (2 k).
+// In general it is |trial - value| (c + max(p, c)) / (2 k), with p the old value's component in
+// the slip direction: the mean of the cap at the start and end of the slip. Never negative.
 struct CappedSpring {
-  double value;       // the spring's new value, |value| <= cap
-  double excess_sq;   // trial^2 - value^2 >= 0; times 1/(2 k) it is the energy dissipated
+  double value;         // the spring's new value, |value| <= cap
+  double dissipated_k;  // >= 0; divided by the stiffness it is the energy dissipated [F L]
 };
 [[nodiscard]] constexpr CappedSpring capped_increment(double old_value, double increment,
                                                       double cap) noexcept {
   const double trial = old_value + increment;
   const double value = std::clamp(trial, -cap, cap);
-  return {value, trial * trial - value * value};
+  const double slip = trial - value;
+  if (slip == 0) return {value, 0.0};
+  const double c = std::abs(value);
+  const double p = slip > 0 ? old_value : -old_value;  // old value along the slip direction
+  return {value, 0.5 * std::abs(slip) * (c + std::max(p, c))};
 }
 
 struct CoulombSpring {
@@ -47,7 +58,7 @@ struct CoulombSpring {
                                                  double normal_force, double dt) noexcept {
     const CappedSpring c =
         capped_increment(s.force, -p.k_tangential * v_t * dt, p.friction * normal_force);
-    return {c.value, {c.value}, 0.5 * c.excess_sq / p.k_tangential};
+    return {c.value, {c.value}, c.dissipated_k / p.k_tangential};
   }
 
   [[nodiscard]] static constexpr double stored_energy(const Params& p, State s) noexcept {
