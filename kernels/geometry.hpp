@@ -22,11 +22,11 @@ namespace vdem {
 
 // One disk as a kernel sees it.
 struct Disk {
-  Vec2 x;              // [L] centre
-  Vec2 v;              // [L/T] centre velocity
-  double omega = 0;    // [1/T] angular velocity (ccw)
-  double radius = 0;   // [L]
-  double mass = 0;     // [M]
+  Vec2 x;             // [L] centre
+  Vec2 v;             // [L/T] centre velocity
+  double omega = 0;   // [1/T] angular velocity (ccw)
+  double radius = 0;  // [L]
+  double mass = 0;    // [M]
 };
 
 // Prescribed rigid motion of a wall or rigid body: velocity of `centre` and spin about it.
@@ -42,9 +42,9 @@ struct RigidMotion {
 // A half-plane wall: material on the side `normal` points away from. `normal` is unit and points
 // into the domain (towards the particles).
 struct HalfPlane {
-  Vec2 point = Vec2::Zero();   // [L] any point on the boundary line
-  Vec2 normal = Vec2::UnitY(); // [-] unit, into the domain
-  Vec2 velocity = Vec2::Zero();// [L/T]
+  Vec2 point = Vec2::Zero();     // [L] any point on the boundary line
+  Vec2 normal = Vec2::UnitY();   // [-] unit, into the domain
+  Vec2 velocity = Vec2::Zero();  // [L/T]
 };
 
 enum class GeometryStatus : unsigned char {
@@ -67,15 +67,15 @@ enum class GeometryStatus : unsigned char {
 }
 
 struct ContactKinematics {
-  Vec2 n = Vec2::UnitX();     // [-] unit normal, from j to i
-  Vec2 t = Vec2::UnitY();     // [-] unit tangent (-n.y, n.x)
-  double overlap = 0;         // [L] > 0 in contact
-  Vec2 v_c = Vec2::Zero();    // [L/T] velocity of i relative to j at the contact point
-  double omega_rel = 0;       // [1/T] omega_i - omega_j
-  Vec2 r_i = Vec2::Zero();    // [L] centre of i to contact point
-  Vec2 r_j = Vec2::Zero();    // [L] centre (reference point) of j to contact point
-  double r_eff = 0;           // [L] R* = R_i R_j / (R_i + R_j); R_i against a wall
-  double m_eff = 0;           // [M] m* = m_i m_j / (m_i + m_j); m_i against a wall
+  Vec2 n = Vec2::UnitX();   // [-] unit normal, from j to i
+  Vec2 t = Vec2::UnitY();   // [-] unit tangent (-n.y, n.x)
+  double overlap = 0;       // [L] > 0 in contact
+  Vec2 v_c = Vec2::Zero();  // [L/T] velocity of i relative to j at the contact point
+  double omega_rel = 0;     // [1/T] omega_i - omega_j
+  Vec2 r_i = Vec2::Zero();  // [L] centre of i to contact point
+  Vec2 r_j = Vec2::Zero();  // [L] centre (reference point) of j to contact point
+  double r_eff = 0;         // [L] R* = R_i R_j / (R_i + R_j); R_i against a wall
+  double m_eff = 0;         // [M] m* = m_i m_j / (m_i + m_j); m_i against a wall
   [[nodiscard]] double v_n() const noexcept { return v_c.dot(n); }  // [L/T] = -d(overlap)/dt
   [[nodiscard]] double v_t() const noexcept { return v_c.dot(t); }  // [L/T]
 };
@@ -90,7 +90,9 @@ struct GeometryResult {
 };
 
 namespace detail {
-[[nodiscard]] inline bool bad_radius(double r) noexcept { return !(r > 0) || !std::isfinite(r); }
+[[nodiscard]] inline bool bad_radius(double r) noexcept {
+  return !(r > 0) || !std::isfinite(r);
+}
 
 // Fill the kinematics of disk i against a body j whose contact-side surface point is known,
 // given the unit normal n (j to i) and the overlap.
@@ -157,7 +159,8 @@ namespace detail {
   out.k.overlap = i.radius - gap;
   if (out.k.overlap <= 0) return out;
   const Vec2 foot = i.x - gap * w.normal;
-  out.k = detail::against_rigid(i, w.normal, i.radius - gap, foot, RigidMotion{foot, w.velocity, 0});
+  out.k =
+      detail::against_rigid(i, w.normal, i.radius - gap, foot, RigidMotion{foot, w.velocity, 0});
   out.status = GeometryStatus::contact;
   return out;
 }
@@ -217,10 +220,12 @@ namespace detail {
   return out;
 }
 
-// Disk i against a convex polygon (vertices clockwise, so faces point outwards). One contact per
-// disk–body pair, at the closest boundary point: a face (disk_segment) or a corner (disk_vertex),
-// so the polygon's edges are sharp. A centre inside the polygon is `centre_inside_body`.
-[[nodiscard]] inline GeometryResult disk_convex_polygon(const Disk& i, std::span<const Vec2> vertices,
+// Disk i against a convex polygon (vertices in either order; clockwise is the convention). One
+// contact per disk–body pair, at the closest boundary point: a face (disk_segment) or a corner
+// (disk_vertex), so the polygon's edges are sharp. A centre inside the polygon is
+// `centre_inside_body`.
+[[nodiscard]] inline GeometryResult disk_convex_polygon(const Disk& i,
+                                                        std::span<const Vec2> vertices,
                                                         const RigidMotion& motion) noexcept {
   GeometryResult out;
   if (detail::bad_radius(i.radius)) {
@@ -228,7 +233,10 @@ namespace detail {
     return out;
   }
   const std::size_t m = vertices.size();
-  bool inside = m >= 3;
+  // Inside when the centre is on the same side of every edge (or on an edge), whichever the
+  // vertex order: a polygon listed counter-clockwise must not turn an inside centre into a
+  // contact with a normal pointing into the body.
+  bool right_of_all = m >= 3, left_of_all = m >= 3;
   double best = std::numeric_limits<double>::infinity();  // squared distance to the boundary
   Vec2 closest = Vec2::Zero();
   for (std::size_t e = 0; e < m; ++e) {
@@ -236,7 +244,9 @@ namespace detail {
     const Vec2& b = vertices[(e + 1) % m];
     const Vec2 ab = b - a;
     const double len2 = ab.squaredNorm();
-    if (cross(ab, i.x - a) > 0) inside = false;  // left of a clockwise edge: outside
+    const double side = cross(ab, i.x - a);
+    if (side > 0) right_of_all = false;
+    if (side < 0) left_of_all = false;
     const double s = len2 > 0 ? std::clamp((i.x - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
     const Vec2 q = a + s * ab;
     const double d2 = (i.x - q).squaredNorm();
@@ -245,7 +255,7 @@ namespace detail {
       closest = q;
     }
   }
-  if (inside) {
+  if (right_of_all || left_of_all) {
     out.status = GeometryStatus::centre_inside_body;
     out.k.overlap = i.radius + std::sqrt(best);
     return out;
