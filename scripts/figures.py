@@ -50,7 +50,8 @@ class Case:
         f = self.file
         self.params = {k: scalar(v) for k, v in f["parameters"].attrs.items()} \
             if "parameters" in f else {}
-        self.name = self.params.get("case") or os.path.splitext(os.path.basename(path))[0]
+        self.name = self.params.get("case") or self.params.get("name") or \
+            os.path.splitext(os.path.basename(path))[0]
         self.root = {k: scalar(v) for k, v in f.attrs.items()}
         self.geometry = {k: scalar(v) for k, v in f["geometry"].attrs.items()} \
             if "geometry" in f else None

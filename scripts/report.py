@@ -276,6 +276,14 @@ def findings(cases):
     return out
 
 
+def param(c, *keys):
+    """The first of several accepted parameter names (the writer's, then the generic ones)."""
+    for k in keys:
+        if k in c.params:
+            return c.params[k]
+    return "n/a"
+
+
 def write_report(folder, cases, figs):
     lines = ["# vdem flat-punch report", "",
              f"Results folder: `{os.path.abspath(folder)}`. Cases found: "
@@ -304,9 +312,11 @@ def write_report(folder, cases, figs):
               "steps | wall time [s] | steps/s |", "|---|---|---|---|---|---|---|---|---|---|"]
     for name, c in cases.items():
         p, r = c.params, c.root
-        lines.append(f"| {name} | {r.get('status', 'n/a')} | {p.get('wall_friction', 'n/a')} | "
-                     f"{p.get('punch_width', c.geometry and c.geometry.get('punch_width'))} | "
-                     f"{p.get('rolling_stiffness', 'n/a')} | {p.get('rolling_friction', 'n/a')} | "
+        width = c.geometry.get("punch_width") if c.geometry else param(c, "punch_width")
+        lines.append(f"| {name} | {r.get('status', 'n/a')} | "
+                     f"{param(c, 'punch_friction', 'wall_friction')} | {width} | "
+                     f"{param(c, 'pp_k_rolling', 'rolling_stiffness')} | "
+                     f"{param(c, 'pp_rolling_friction', 'rolling_friction')} | "
                      f"{p.get('particles', 'n/a')} | {r.get('steps', 'n/a')} | "
                      f"{fmt(r.get('wall_time_s'))} | {fmt(r.get('steps_per_s'))} |")
     lines += ["", "## Energy balance", "",
