@@ -104,26 +104,41 @@ struct GearPC {
     return p;
   }
 
+  // Pointers to the K arrays of one block: q, v and the stored derivatives (unused ones null).
+  std::array<double*, 6> arrays(const DofBlock& blk, std::size_t b) {
+    std::array<double*, 6> y{};
+    y[0] = blk.q;
+    y[1] = blk.v;
+    for (int k = 0; k < H; ++k) y[k + 2] = derivs_[k][b].data();
+    return y;
+  }
+
   void predict(const DofBlock& blk, std::size_t b, double dt) {
-    const auto p = powers(dt);
-    std::array<double*, H> d{};
-    for (int k = 0; k < H; ++k) d[k] = derivs_[k][b].data();
-    double* __restrict q = blk.q;
-    double* __restrict v = blk.v;
-    for (std::size_t i = 0; i < blk.n; ++i) {
+    const auto y = arrays(blk, b);
+    predict_kernel(blk.n, powers(dt), y[0], y[1], y[2], y[3], y[4], y[5]);
+  }
+
+  // Separate __restrict parameters (not an array of pointers) let the compiler vectorise.
+  static void predict_kernel(std::size_t n, const std::array<double, K> p, double* __restrict y0,
+                             double* __restrict y1, double* __restrict y2, double* __restrict y3,
+                             double* __restrict y4, double* __restrict y5) noexcept {
+    for (std::size_t i = 0; i < n; ++i) {
       std::array<double, K> y{};
-      y[0] = q[i];
-      y[1] = v[i];
-      for (int k = 0; k < H; ++k) y[k + 2] = d[k][i];
+      y[0] = y0[i];
+      y[1] = y1[i];
+      y[2] = y2[i];
+      if constexpr (K > 3) y[3] = y3[i];
+      if constexpr (K > 4) y[4] = y4[i];
+      if constexpr (K > 5) y[5] = y5[i];
       // y^(k) <- sum_{j >= k} y^(j) dt^(j-k)/(j-k)!, in increasing k so each uses old values.
-      for (int k = 0; k < K; ++k) {
-        double acc = y[k];
-        for (int j = k + 1; j < K; ++j) acc += y[j] * p[j - k];
-        y[k] = acc;
-      }
-      q[i] = y[0];
-      v[i] = y[1];
-      for (int k = 0; k < H; ++k) d[k][i] = y[k + 2];
+      for (int k = 0; k < K; ++k)
+        for (int j = k + 1; j < K; ++j) y[k] += y[j] * p[j - k];
+      y0[i] = y[0];
+      y1[i] = y[1];
+      y2[i] = y[2];
+      if constexpr (K > 3) y3[i] = y[3];
+      if constexpr (K > 4) y4[i] = y[4];
+      if constexpr (K > 5) y5[i] = y[5];
     }
   }
 
@@ -139,17 +154,23 @@ struct GearPC {
       }
       g[k] = c[k] * 0.5 * dt * dt * fact / dtk;
     }
-    std::array<double*, H> d{};
-    for (int k = 0; k < H; ++k) d[k] = derivs_[k][b].data();
-    double* __restrict q = blk.q;
-    double* __restrict v = blk.v;
-    const double* __restrict w = blk.inv_mass;
-    const double* __restrict f = blk.force;
-    for (std::size_t i = 0; i < blk.n; ++i) {
-      const double delta = w[i] * f[i] - d[0][i];
-      q[i] += g[0] * delta;
-      v[i] += g[1] * delta;
-      for (int k = 0; k < H; ++k) d[k][i] += g[k + 2] * delta;
+    const auto y = arrays(blk, b);
+    correct_kernel(blk.n, g, blk.inv_mass, blk.force, y[0], y[1], y[2], y[3], y[4], y[5]);
+  }
+
+  static void correct_kernel(std::size_t n, const std::array<double, K> g,
+                             const double* __restrict w, const double* __restrict f,
+                             double* __restrict y0, double* __restrict y1, double* __restrict y2,
+                             double* __restrict y3, double* __restrict y4,
+                             double* __restrict y5) noexcept {
+    for (std::size_t i = 0; i < n; ++i) {
+      const double delta = w[i] * f[i] - y2[i];
+      y0[i] += g[0] * delta;
+      y1[i] += g[1] * delta;
+      y2[i] += g[2] * delta;
+      if constexpr (K > 3) y3[i] += g[3] * delta;
+      if constexpr (K > 4) y4[i] += g[4] * delta;
+      if constexpr (K > 5) y5[i] += g[5] * delta;
     }
   }
 
