@@ -1,0 +1,351 @@
+// Benchmarks of the whole time step of sim/simulation.hpp (issue 7).
+//
+// Scene: the settled 7503-disk bed of scenes/paper/base.toml under the 1 in punch, with the Table-1
+// laws of scenes/paper/km-50.toml (PaperModel: Walton–Braun + Coulomb + rolling spring) and of
+// scenes/paper/km-0.toml (NoRollingModel, K^m = 0). Walls and punch use NoRollingModel with f = 0,
+// as vdem run does for these cases. The packing comes from $VDEM_PACKING or --packing=FILE; without
+// either it is deposited once (vdem::deposit on base.toml, a few minutes) into
+// <build>/bench-cache/ and reused while its deposition key matches.
+//
+// Every run starts from the same settled state at t = 0 (punch touching the bed), so repeated runs
+// time the same steps. Counters:
+//   per_particle_step = time per iteration / N (CPU time of the calling thread unless the benchmark
+//                       says UseRealTime), in seconds with an SI prefix;
+//   wall_ns_pps       = wall-clock ns per particle-step of the timed loop (always wall time);
+//   contacts, pairs   = touching pairs and Verlet candidate pairs at the end of the run.
+//
+// BM_Step<Model>         one velocity Verlet step (kick, drift, compute_forces, commit, kick), 1
+// thread BM_ComputeForces<Model> compute_forces only, same state every call (no rebuild, no commit)
+// BM_StepThreads/T       BM_Step with PaperModel on T threads (wall time); speedup = 1-thread wall
+// /
+//                        T-thread wall of the runs just before it, in the same process
+// BM_StepPerN/N          cost per particle-step for N disks on a jittered hexagonal lattice
+//                        (nearly monodisperse, R = a/2 (1 + U[-0.01, 0.01]), ~3 contacts per disk,
+//                        overlaps <= 2 % of R), no gravity, no walls, no punch, small random
+//                        velocities
+//                        (|v| <= 0.01 in/s); PaperModel, 1 thread.
+#include <benchmark/benchmark.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <limits>
+#include <map>
+#include <memory>
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "contact/model.hpp"
+#include "integrators/velocity_verlet.hpp"
+#include "sim/h5io.hpp"
+#include "sim/particles.hpp"
+#include "sim/run.hpp"
+#include "sim/scene.hpp"
+#include "sim/simulation.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+std::string g_packing;  // from --packing=FILE or $VDEM_PACKING; empty = deposit into the cache
+
+std::string scene_path(const char* name) {
+  return std::string(VDEM_SOURCE_DIR) + "/scenes/paper/" + name;
+}
+
+fs::path cache_folder() {
+  if (const char* c = std::getenv("VDEM_BENCH_CACHE"); c && *c) return c;
+  std::error_code ec;
+  const fs::path exe = fs::canonical("/proc/self/exe", ec);
+  return ec ? fs::path("bench-cache") : exe.parent_path().parent_path() / "bench-cache";
+}
+
+const std::string& packing_file() {
+  static const std::string path = [] {
+    if (!g_packing.empty()) return g_packing;
+    const vdem::Scene base = vdem::load_scene(scene_path("base.toml"));
+    const fs::path folder = cache_folder();
+    fs::create_directories(folder);
+    const std::string file = (folder / ("packing-" + vdem::deposition_key(base) + ".h5")).string();
+    vdem::RunOptions o;
+    o.threads = 0;  // all cores: the deposition is setup, not measured
+    std::fprintf(stderr, "bench_step: packing %s (deposited if missing: a few minutes)\n",
+                 file.c_str());
+    return vdem::deposit(base, o, file);
+  }();
+  return path;
+}
+
+void set_disk_masses(vdem::Particles& p, const vdem::Scene& s) {
+  const double rho = vdem::mass_density(s);  // the scenes here use the disk mass model
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    const double r = p.radius[k];
+    const double m = rho * M_PI * r * r * s.thickness;
+    p.mass[k] = m;
+    p.inv_mass[k] = 1 / m;
+    p.inv_inertia[k] = 1 / (0.5 * m * r * r);
+  }
+}
+
+const vdem::Particles& settled_particles() {
+  static const vdem::Particles p = [] {
+    const vdem::h5::Packing pk = vdem::h5::read_packing(packing_file());
+    vdem::Particles q;
+    q.resize(pk.x.size());
+    for (std::size_t k = 0; k < q.size(); ++k) {
+      q.x[k] = pk.x[k];
+      q.y[k] = pk.y[k];
+      q.radius[k] = pk.radius[k];
+      q.id[k] = std::uint32_t(pk.id[k]);
+      if (!pk.vx.empty()) q.vx[k] = pk.vx[k], q.vy[k] = pk.vy[k];
+      if (!pk.omega.empty()) q.omega[k] = pk.omega[k];
+    }
+    return q;
+  }();
+  return p;
+}
+
+template <class Model>
+typename Model::Params params_for(const vdem::ContactLaw& l) {
+  typename Model::Params p{};
+  p.normal = {l.k_normal, l.unload_ratio};
+  if constexpr (Model::has_tangential) p.tangential = {l.k_tangential, l.friction};
+  if constexpr (Model::has_rolling)
+    p.rolling = {l.k_rolling, l.rolling_friction, l.rolling_lever_scale, l.rolling_lever_fixed};
+  return p;
+}
+
+double mean_radius(const vdem::Particles& p) {
+  double s = 0;
+  for (double r : p.radius) s += r;
+  return p.size() ? s / double(p.size()) : 1;
+}
+
+// Bottom-face height at which a punch of this width centred at centre_x touches the highest disk
+// under it (by its face or a corner), as vdem run places it. Local so the benchmark builds whatever
+// header the simulation layer keeps this in.
+double punch_touching_bottom(const vdem::Particles& p, double centre_x, double width) {
+  double bottom = -std::numeric_limits<double>::infinity();
+  const double l = centre_x - width / 2, r = centre_x + width / 2;
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    const double gap = std::max({l - p.x[k], p.x[k] - r, 0.0});  // [in] horizontal distance
+    if (gap < p.radius[k])
+      bottom = std::max(bottom, p.y[k] + std::sqrt(p.radius[k] * p.radius[k] - gap * gap));
+  }
+  return bottom;
+}
+
+template <class PM>
+using PunchSim = vdem::Simulation<PM, vdem::NoRollingModel>;
+
+// The punch run of `case_file` on the settled bed, set up as vdem run does (history primed,
+// ledger reset), forces evaluated at t = 0.
+template <class PM>
+std::unique_ptr<PunchSim<PM>> punch_simulation(const char* case_file) {
+  static std::map<std::string, vdem::Scene> scenes;
+  auto it = scenes.find(case_file);
+  if (it == scenes.end())
+    it = scenes.emplace(case_file, vdem::load_scene(scene_path(case_file))).first;
+  const vdem::Scene& s = it->second;
+  vdem::Particles p = settled_particles();
+  set_disk_masses(p, s);
+  typename PunchSim<PM>::Config c;
+  c.pair = params_for<PM>(s.particle_particle);
+  c.wall = params_for<vdem::NoRollingModel>(s.particle_wall);
+  c.punch = params_for<vdem::NoRollingModel>(s.particle_punch);
+  c.gravity = {s.gravity[0], s.gravity[1]};
+  c.dt = s.dt;
+  c.skin = s.skin > 0 ? s.skin : 0.4 * mean_radius(p);
+  c.domain = vdem::Box{s.domain[0], s.domain[1], s.domain[2], s.domain[3]};
+  c.max_overlap_ratio = s.max_overlap_fraction;
+  std::vector<vdem::HalfPlane> walls;
+  for (const vdem::Wall& w : s.walls)
+    walls.push_back({{w.point[0], w.point[1]}, {w.normal[0], w.normal[1]}, vdem::Vec2::Zero()});
+  vdem::PunchBody b;
+  b.width = s.punch->width;
+  b.height = s.punch->height;
+  b.centre_x = s.punch->centre_x;
+  b.velocity = {s.punch->velocity[0], s.punch->velocity[1]};
+  b.bottom0 = punch_touching_bottom(p, b.centre_x, b.width);
+  auto sim = std::make_unique<PunchSim<PM>>(std::move(p), std::move(walls), b, c);
+  vdem::VelocityVerlet().initialize(*sim, 0.0);
+  sim->prime_history();
+  sim->reset_ledger();
+  return sim;
+}
+
+template <class Sim>
+void report(benchmark::State& state, const Sim& sim, double wall_s, std::size_t steps) {
+  const double n = double(sim.particles().size());
+  state.counters["per_particle_step"] = benchmark::Counter(
+      n, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["wall_ns_pps"] = steps ? 1e9 * wall_s / (n * double(steps)) : 0.0;
+  state.counters["contacts"] = double(sim.stats().contacts);
+  state.counters["pairs"] = double(sim.stats().pairs);
+  state.counters["rebuilds"] = double(sim.stats().rebuilds);
+}
+
+template <class Sim>
+double timed_steps(benchmark::State& state, Sim& sim, std::size_t& steps) {
+  vdem::VelocityVerlet stepper;
+  const double dt = sim.config().dt;
+  const auto start = Clock::now();
+  for (auto _ : state) {
+    stepper.step(sim, double(steps) * dt, dt);
+    ++steps;
+  }
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+template <class PM>
+void BM_Step(benchmark::State& state, const char* case_file) {
+  omp_set_num_threads(1);
+  auto sim = punch_simulation<PM>(case_file);
+  std::size_t steps = 0;
+  const double wall = timed_steps(state, *sim, steps);
+  report(state, *sim, wall, steps);
+}
+
+template <class PM>
+void BM_ComputeForces(benchmark::State& state, const char* case_file) {
+  omp_set_num_threads(1);
+  auto sim = punch_simulation<PM>(case_file);
+  const auto start = Clock::now();
+  std::size_t calls = 0;
+  for (auto _ : state) {
+    sim->compute_forces(0.0);
+    benchmark::DoNotOptimize(sim->particles().fx.data());
+    ++calls;
+  }
+  const double wall = std::chrono::duration<double>(Clock::now() - start).count();
+  report(state, *sim, wall, calls);
+  state.counters["per_contact"] = benchmark::Counter(
+      double(sim->stats().contacts),
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+
+double g_one_thread_wall = 0;  // [s per step] of the last 1-thread BM_StepThreads run
+
+void BM_StepThreads(benchmark::State& state) {
+  const int threads = int(state.range(0));
+  omp_set_num_threads(threads);
+  auto sim = punch_simulation<vdem::PaperModel>("km-50.toml");
+  std::size_t steps = 0;
+  const double wall = timed_steps(state, *sim, steps);
+  report(state, *sim, wall, steps);
+  const double per_step = steps ? wall / double(steps) : 0;
+  if (threads == 1) g_one_thread_wall = per_step;
+  state.counters["threads"] = threads;
+  if (g_one_thread_wall > 0 && per_step > 0)
+    state.counters["speedup"] = g_one_thread_wall / per_step;
+  omp_set_num_threads(1);
+}
+
+using LatticeSim = vdem::Simulation<vdem::PaperModel, vdem::NoRollingModel>;
+
+std::unique_ptr<LatticeSim> lattice_simulation(std::size_t n) {
+  constexpr double a = 0.0834;  // [in] lattice spacing: mean diameter of the paper's disks
+  std::mt19937_64 rng(1234);
+  std::uniform_real_distribution<double> u(-1, 1);
+  const double dy = a * std::sqrt(3.0) / 2;
+  const auto cols = std::size_t(std::ceil(std::sqrt(double(n) * dy / a)));
+  const std::size_t rows = (n + cols - 1) / cols;
+  vdem::Particles p;
+  p.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t row = k / cols, col = k % cols;
+    p.x[k] = a * (double(col) + 0.5 * double(row % 2) + 1.0);
+    p.y[k] = dy * (double(row) + 1.0);
+    p.radius[k] = 0.5 * a * (1 + 0.01 * u(rng));
+    p.vx[k] = 0.01 * u(rng) / std::sqrt(2.0);
+    p.vy[k] = 0.01 * u(rng) / std::sqrt(2.0);
+    p.id[k] = std::uint32_t(k);
+  }
+  vdem::Scene s = vdem::load_scene(scene_path("km-50.toml"));
+  set_disk_masses(p, s);
+  LatticeSim::Config c;
+  c.pair = params_for<vdem::PaperModel>(s.particle_particle);
+  c.wall = params_for<vdem::NoRollingModel>(s.particle_wall);
+  c.punch = c.wall;
+  c.gravity = vdem::Vec2::Zero();
+  c.dt = s.dt;
+  c.skin = 0.4 * mean_radius(p);
+  c.domain = vdem::Box{0, 0, a * (double(cols) + 2), dy * (double(rows) + 2)};
+  c.max_overlap_ratio = s.max_overlap_fraction;
+  auto sim =
+      std::make_unique<LatticeSim>(std::move(p), std::vector<vdem::HalfPlane>{}, std::nullopt, c);
+  vdem::VelocityVerlet().initialize(*sim, 0.0);
+  sim->prime_history();
+  return sim;
+}
+
+void BM_StepPerN(benchmark::State& state) {
+  omp_set_num_threads(1);
+  auto sim = lattice_simulation(std::size_t(state.range(0)));
+  std::size_t steps = 0;
+  const double wall = timed_steps(state, *sim, steps);
+  report(state, *sim, wall, steps);
+}
+
+void register_all() {
+  using vdem::NoRollingModel;
+  using vdem::PaperModel;
+  benchmark::RegisterBenchmark("BM_Step<PaperModel>/km-50", BM_Step<PaperModel>, "km-50.toml")
+      ->Unit(benchmark::kMillisecond)
+      ->MinTime(1.0);
+  benchmark::RegisterBenchmark("BM_Step<NoRollingModel>/km-0", BM_Step<NoRollingModel>, "km-0.toml")
+      ->Unit(benchmark::kMillisecond)
+      ->MinTime(1.0);
+  benchmark::RegisterBenchmark("BM_ComputeForces<PaperModel>/km-50", BM_ComputeForces<PaperModel>,
+                               "km-50.toml")
+      ->Unit(benchmark::kMillisecond)
+      ->MinTime(0.5);
+  benchmark::RegisterBenchmark("BM_ComputeForces<NoRollingModel>/km-0",
+                               BM_ComputeForces<NoRollingModel>, "km-0.toml")
+      ->Unit(benchmark::kMillisecond)
+      ->MinTime(0.5);
+  benchmark::RegisterBenchmark("BM_StepThreads", BM_StepThreads)
+      ->Arg(1)
+      ->Arg(2)
+      ->UseRealTime()
+      ->MeasureProcessCPUTime()
+      ->Unit(benchmark::kMillisecond)
+      ->MinTime(1.0);
+  benchmark::RegisterBenchmark("BM_StepPerN", BM_StepPerN)
+      ->Arg(1000)
+      ->Arg(10000)
+      ->Arg(100000)
+      ->Arg(1000000)
+      ->Unit(benchmark::kMillisecond)
+      ->MinTime(0.5);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // --packing=FILE is ours; everything else goes to Google Benchmark.
+  std::vector<char*> args;
+  for (int k = 0; k < argc; ++k) {
+    if (std::strncmp(argv[k], "--packing=", 10) == 0)
+      g_packing = argv[k] + 10;
+    else
+      args.push_back(argv[k]);
+  }
+  if (g_packing.empty())
+    if (const char* e = std::getenv("VDEM_PACKING"); e && *e) g_packing = e;
+  int n = int(args.size());
+  benchmark::Initialize(&n, args.data());
+  if (benchmark::ReportUnrecognizedArguments(n, args.data())) return 1;
+  register_all();
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
