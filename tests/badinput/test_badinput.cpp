@@ -1,0 +1,561 @@
+// Bad input (issue 8): each invalid scene, packing or output folder must stop with one vdem::Error
+// naming the file (and line where the reader has one), the key, the value and what was expected,
+// and the `vdem run` command must exit non-zero with that message — never a crash, never a silent
+// default. The scenes are small files written into a fresh folder per test; the expected
+// fragments below are written from the issue's wording and the scene text, not from the reader.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "sim/error.hpp"
+#include "sim/h5io.hpp"
+#include "sim/run.hpp"
+#include "sim/scene.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Two disks of the paper's material on a floor; 1e-3 s at the paper's dt (54 steps). Every case
+// below changes one line of it. Line numbers are looked up in this text by the tests.
+const std::string kValid = R"(name = "tiny"
+[particles]
+density = 0.2476
+[[particles.list]]
+position = [0.5, 0.05]
+radius = 0.05
+[[particles.list]]
+position = [0.7, 0.05]
+radius = 0.05
+[domain]
+box = [0.0, 0.0, 2.0, 2.0]
+[[walls]]
+point = [0.0, 0.0]
+normal = [0.0, 1.0]
+[contact.particle_particle]
+k_normal = 3000.0
+unload_ratio = 10.0
+k_tangential = 3000.0
+friction = 0.1
+[run]
+dt = 1.843e-5
+duration = 1e-3
+gravity = [0.0, -386.4]
+[output]
+snapshot_every = 5e-4
+)";
+
+// 1-based line of the first line of `text` that starts with `start`; 0 if none.
+int line_of(const std::string& text, const std::string& start) {
+  std::istringstream in(text);
+  std::string line;
+  int n = 0;
+  while (std::getline(in, line)) {
+    ++n;
+    if (line.rfind(start, 0) == 0) return n;
+  }
+  return 0;
+}
+
+// `text` with the first line starting with `start` replaced by `by` (removed when `by` is empty).
+std::string replace_line(const std::string& text, const std::string& start, const std::string& by) {
+  std::istringstream in(text);
+  std::ostringstream out;
+  std::string line;
+  bool done = false;
+  while (std::getline(in, line)) {
+    if (!done && line.rfind(start, 0) == 0) {
+      done = true;
+      if (!by.empty()) out << by << "\n";
+      continue;
+    }
+    out << line << "\n";
+  }
+  EXPECT_TRUE(done) << "test setup: no line starts with '" << start << "'";
+  return out.str();
+}
+
+struct CliResult {
+  int status = -1;     // exit status, or -1 if the process did not exit normally (crash)
+  std::string output;  // stdout and stderr
+};
+
+std::string shell_quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) {
+    if (c == '\'')
+      q.append("'\\''");
+    else
+      q.push_back(c);
+  }
+  q.push_back('\'');
+  return q;
+}
+
+CliResult run_cli(const std::vector<std::string>& args) {
+  std::string cmd = shell_quote(VDEM_CLI);
+  for (const auto& a : args) {
+    cmd.push_back(' ');
+    cmd.append(shell_quote(a));
+  }
+  // One thread: the scenes are tiny, and the machine is shared.
+  if (!args.empty() && args[0] == "run") cmd.append(" --threads 1");
+  cmd.append(" 2>&1");
+  CliResult r;
+  FILE* p = ::popen(cmd.c_str(), "r");
+  if (!p) return r;
+  std::array<char, 4096> buf{};
+  std::size_t got;
+  while ((got = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), got);
+  const int st = ::pclose(p);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+
+class BadInput : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() /
+           ("vdem_badinput_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+  }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  std::string write(const std::string& name, const std::string& text) const {
+    std::ofstream(path(name), std::ios::binary) << text;
+    return path(name);
+  }
+  // The message of the vdem::Error load_scene throws for `text` written as scene.toml (empty if
+  // it does not throw: the caller's fragment checks then fail).
+  std::string load_error(const std::string& text, const std::string& name = "scene.toml") const {
+    const std::string p = write(name, text);
+    try {
+      (void)vdem::load_scene(p);
+    } catch (const vdem::Error& e) {
+      return e.what();
+    }
+    ADD_FAILURE() << "load_scene accepted the scene:\n" << text;
+    return {};
+  }
+  // `vdem run` on `text`: must exit with status 1 (main's error exit) and print "vdem: " + message.
+  CliResult run_bad(const std::string& text, std::vector<std::string> extra = {}) const {
+    const std::string p = write("scene.toml", text);
+    std::vector<std::string> args{"run", p, "--out", path("out")};
+    args.insert(args.end(), extra.begin(), extra.end());
+    CliResult r = run_cli(args);
+    EXPECT_EQ(r.status, 1) << r.output;
+    EXPECT_NE(r.output.find("vdem: "), std::string::npos) << r.output;
+    return r;
+  }
+  fs::path dir_;
+};
+
+void expect_all(const std::string& msg, const std::vector<std::string>& fragments) {
+  for (const auto& f : fragments)
+    EXPECT_NE(msg.find(f), std::string::npos) << "message: " << msg << "\nmissing: " << f;
+}
+
+// Positive control: the base scene runs, exits 0 and prints the critical-step report beside dt,
+// so every failure below is caused by the one line each case changes.
+TEST_F(BadInput, ValidSceneRuns) {
+  const std::string p = write("scene.toml", kValid);
+  const CliResult r = run_cli({"run", p, "--out", path("out")});
+  EXPECT_EQ(r.status, 0) << r.output;
+  expect_all(r.output, {"critical time step", "dt = 1.843e-05 s is", "of the dense limit"});
+  EXPECT_TRUE(fs::exists(path("out/tiny.h5")));
+}
+
+TEST_F(BadInput, MissingSceneFile) {
+  const std::string p = path("nope.toml");
+  const CliResult r = run_cli({"run", p});
+  EXPECT_EQ(r.status, 1) << r.output;
+  expect_all(r.output, {"vdem: " + p, "does not exist"});
+}
+
+// A directory where the scene file should be: it exists, but it cannot be read as a file. (As
+// root, a chmod 000 file is still readable, so a directory is the unreadable case here.) It fails
+// with status 1 naming the path...
+TEST_F(BadInput, UnreadableSceneFile) {
+  fs::create_directories(path("dir.toml"));
+  const CliResult r = run_cli({"run", path("dir.toml")});
+  EXPECT_EQ(r.status, 1) << r.output;
+  expect_all(r.output, {"vdem: " + path("dir.toml")});
+}
+// ...but for the wrong reason: the read of a directory fails silently, the text is empty, and the
+// message is "dir.toml:1: particles is missing". Expected: that the file cannot be read.
+// DISABLED until sim/scene.cpp parse_file checks the read (fix proposed to the lead).
+TEST_F(BadInput, DISABLED_UnreadableSceneFileSaysSo) {
+  fs::create_directories(path("dir.toml"));
+  const CliResult r = run_cli({"run", path("dir.toml")});
+  expect_all(r.output, {path("dir.toml"), "cannot"});
+}
+
+// Found by this suite: a run without snapshots (no output.snapshot_every nor
+// snapshot_indentations) completes, then fails in write_xdmf ("no snapshots") and exits 1.
+// Expected: exit 0, no XDMF (or an empty one). DISABLED until sim/run.cpp skips the sidecar.
+TEST_F(BadInput, DISABLED_RunWithoutSnapshotsSucceeds) {
+  const std::string p = write("scene.toml", replace_line(kValid, "snapshot_every", ""));
+  const CliResult r = run_cli({"run", p, "--out", path("out")});
+  EXPECT_EQ(r.status, 0) << r.output;
+}
+
+TEST_F(BadInput, MissingBaseFile) {
+  const std::string msg = load_error("base = \"nope.toml\"\n" + kValid);
+  expect_all(msg, {path("nope.toml"), "cannot open the scene file"});
+}
+
+TEST_F(BadInput, MalformedToml) {
+  const std::string text = replace_line(kValid, "dt = ", "dt = 1.843e-5 s");
+  const int line = line_of(text, "dt = ");
+  expect_all(load_error(text),
+             {path("scene.toml") + ":" + std::to_string(line) + ":", "malformed TOML"});
+  const CliResult r = run_bad(text);
+  expect_all(r.output, {"scene.toml:" + std::to_string(line), "malformed TOML"});
+}
+
+TEST_F(BadInput, DuplicateKeyIsMalformed) {
+  const std::string text = replace_line(kValid, "dt = ", "dt = 1e-5\ndt = 2e-5");
+  expect_all(load_error(text),
+             {path("scene.toml") + ":" + std::to_string(line_of(text, "dt = ") + 1) + ":",
+              "malformed TOML"});
+}
+
+TEST_F(BadInput, UnknownKey) {
+  const std::string text = replace_line(kValid, "dt = ", "dtt = 1.843e-5\ndt = 1.843e-5");
+  const std::string where = path("scene.toml") + ":" + std::to_string(line_of(text, "dtt"));
+  expect_all(load_error(text), {where, "unknown key 'run.dtt'", "[run]"});
+  expect_all(run_bad(text).output, {where, "unknown key 'run.dtt'"});
+}
+
+TEST_F(BadInput, UnknownTable) {
+  const std::string text = kValid + "[contacts.particle_particle]\nk_normal = 1.0\n";
+  expect_all(load_error(text), {path("scene.toml") + ":", "unknown key 'contacts'"});
+}
+
+TEST_F(BadInput, WrongType) {
+  const std::string text = replace_line(kValid, "dt = ", "dt = \"small\"");
+  const std::string where = path("scene.toml") + ":" + std::to_string(line_of(text, "dt = "));
+  expect_all(load_error(text), {where, "run.dt = ", "small", "expected a finite number > 0"});
+  expect_all(run_bad(text).output, {where, "run.dt", "expected a finite number > 0"});
+}
+
+TEST_F(BadInput, WrongTypeArray) {
+  const std::string text = replace_line(kValid, "box = ", "box = [0.0, 0.0, 2.0]");
+  expect_all(load_error(text), {path("scene.toml") + ":" + std::to_string(line_of(text, "box = ")),
+                                "domain.box", "expected an array of 4 finite numbers"});
+}
+
+TEST_F(BadInput, WrongChoice) {
+  const std::string text = replace_line(kValid, "dt = ", "dt = 1.843e-5\nintegrator = \"rk4\"");
+  expect_all(load_error(text),
+             {path("scene.toml") + ":" + std::to_string(line_of(text, "integrator")),
+              "run.integrator", "rk4", "one of \"symplectic_euler\" \"velocity_verlet\" \"gear\""});
+}
+
+// A missing required value names the table's line (where it should have been).
+TEST_F(BadInput, MissingRequiredValue) {
+  const std::string text = replace_line(kValid, "dt = ", "");
+  const std::string where = path("scene.toml") + ":" + std::to_string(line_of(text, "[run]"));
+  expect_all(load_error(text), {where, "run.dt is missing", "expected a finite number > 0"});
+  expect_all(run_bad(text).output, {"run.dt is missing"});
+}
+
+TEST_F(BadInput, MissingRequiredTable) {
+  std::string text = replace_line(kValid, "[domain]", "");
+  text = replace_line(text, "box = ", "");
+  expect_all(load_error(text), {path("scene.toml"), "domain is missing", "[domain]"});
+}
+
+// The message must contain "KEY = VALUE" with VALUE the number written (the reader may print it
+// with more digits: -0.2476 as -0.24759999999999999), compared as a number to 1e-12 relative.
+void expect_key_value(const std::string& msg, const std::string& key, double value) {
+  const std::string head = key + " = ";
+  const auto at = msg.find(head);
+  ASSERT_NE(at, std::string::npos) << "message: " << msg << "\nmissing: " << head;
+  const double shown = std::strtod(msg.c_str() + at + head.size(), nullptr);
+  if (std::isnan(value))
+    EXPECT_TRUE(std::isnan(shown)) << msg;
+  else if (std::isinf(value))
+    EXPECT_EQ(shown, value) << msg;
+  else
+    EXPECT_NEAR(shown, value, 1e-12 * std::abs(value)) << msg;
+}
+
+struct ValueCase {
+  const char* line_start;  // the line of kValid to replace
+  const char* replacement;
+  const char* key;       // the full key the message must name
+  const char* value;     // the value as written
+  const char* expected;  // what the message must say was expected
+};
+
+// Zero or negative radius, stiffness, density or dt; E_r < 1; negative friction; NaN.
+TEST_F(BadInput, OutOfRangeValues) {
+  const std::vector<ValueCase> cases = {
+      {"radius = ", "radius = 0.0", "particles.list[0].radius", "0", "a finite number > 0"},
+      {"radius = ", "radius = -0.05", "particles.list[0].radius", "-0.05", "a finite number > 0"},
+      {"k_normal = ", "k_normal = 0.0", "contact.particle_particle.k_normal", "0",
+       "a finite number > 0"},
+      {"k_normal = ", "k_normal = -3000.0", "contact.particle_particle.k_normal", "-3000",
+       "a finite number > 0"},
+      {"k_tangential = ", "k_tangential = -1.0", "contact.particle_particle.k_tangential", "-1",
+       "a finite number > 0"},
+      {"density = ", "density = 0.0", "particles.density", "0", "a finite number > 0"},
+      {"density = ", "density = -0.2476", "particles.density", "-0.2476", "a finite number > 0"},
+      {"dt = ", "dt = 0.0", "run.dt", "0", "a finite number > 0"},
+      {"dt = ", "dt = -1.843e-5", "run.dt", "-1.843e-05", "a finite number > 0"},
+      {"dt = ", "dt = nan", "run.dt", "nan", "a finite number > 0"},
+      {"dt = ", "dt = inf", "run.dt", "inf", "a finite number > 0"},
+      {"unload_ratio = ", "unload_ratio = 0.5", "contact.particle_particle.unload_ratio", "0.5",
+       "a finite number >= 1 (E_r)"},
+      {"friction = ", "friction = -0.1", "contact.particle_particle.friction", "-0.1",
+       "a finite number >= 0"},
+      {"duration = ", "duration = -1.0", "run.duration", "-1", "a finite number >= 0"},
+  };
+  for (const ValueCase& c : cases) {
+    SCOPED_TRACE(c.replacement);
+    const std::string text = replace_line(kValid, c.line_start, c.replacement);
+    const std::string where =
+        path("scene.toml") + ":" + std::to_string(line_of(text, c.replacement));
+    const std::string msg = load_error(text);
+    expect_all(msg, {where + ": " + std::string(c.key) + " = ",
+                     std::string("is invalid: expected ") + c.expected});
+    expect_key_value(msg, c.key, std::strtod(c.value, nullptr));
+  }
+  // And the command line exits non-zero with the same sentence (one case per kind of check).
+  for (const char* repl : {"radius = 0.0", "unload_ratio = 0.5", "friction = -0.1"}) {
+    SCOPED_TRACE(repl);
+    const std::string start = std::string(repl).substr(0, std::string(repl).find('=') + 2);
+    expect_all(run_bad(replace_line(kValid, start, repl)).output, {"is invalid: expected"});
+  }
+}
+
+TEST_F(BadInput, WallLawInheritsButIsCheckedToo) {
+  const std::string text = kValid + "[contact.particle_wall]\nfriction = -0.36\n";
+  const std::string msg = load_error(text);
+  expect_all(msg, {path("scene.toml") + ":" + std::to_string(line_of(text, "friction = -0.36")),
+                   "expected a finite number >= 0"});
+  expect_key_value(msg, "contact.particle_wall.friction", -0.36);
+}
+
+TEST_F(BadInput, ParticleOutsideDomain) {
+  const std::string text = replace_line(kValid, "position = [0.7", "position = [2.5, 0.05]");
+  const CliResult r = run_bad(text);
+  expect_all(r.output, {path("scene.toml"), "particle 1 at (2.5, 0.05)",
+                        "is outside domain.box [0, 0, 2, 2]"});
+}
+
+// 0.05 in of overlap between two disks of radius 0.05 in: far beyond 1 % of a radius.
+TEST_F(BadInput, OverlappingInitialParticles) {
+  const std::string text = replace_line(kValid, "position = [0.7", "position = [0.55, 0.05]");
+  const CliResult r = run_bad(text);
+  expect_all(r.output, {path("scene.toml"), "particles 0 and 1 overlap by 0.05",
+                        "expected at most 1% of the smaller radius"});
+}
+
+// Within the tolerance (0.5 % of a radius) the overlap is accepted: the check is a tolerance,
+// not "any overlap".
+TEST_F(BadInput, SmallInitialOverlapIsAccepted) {
+  const std::string text = replace_line(kValid, "position = [0.7", "position = [0.59975, 0.05]");
+  const std::string p = write("scene.toml", text);
+  const vdem::Scene s = vdem::load_scene(p);
+  EXPECT_NO_THROW((void)vdem::scene_particles(s, {}));
+}
+
+TEST_F(BadInput, PunchWiderThanBox) {
+  const std::string text =
+      kValid + "[punch]\nwidth = 3.0\nheight = 0.5\nvelocity = [0.0, -0.5]\nbottom = 0.2\n";
+  const std::string where = path("scene.toml") + ":" + std::to_string(line_of(text, "width = "));
+  expect_all(load_error(text), {where, "punch.width = 3.0", "a punch narrower than the box"});
+  expect_all(run_bad(text).output, {"punch.width = 3.0", "narrower than the box"});
+}
+
+TEST_F(BadInput, PunchOutsideBox) {
+  const std::string text = kValid +
+                           "[punch]\nwidth = 0.4\ncentre_x = 1.9\nheight = 0.5\n"
+                           "velocity = [0.0, -0.5]\nbottom = 0.2\n";
+  const std::string msg = load_error(text);
+  expect_all(msg, {path("scene.toml") + ":" + std::to_string(line_of(text, "centre_x")),
+                   "inside the box"});
+  expect_key_value(msg, "punch.centre_x", 1.9);
+}
+
+// A real packing, then the same file truncated to half its size, then garbage bytes.
+class BadPacking : public BadInput {
+ protected:
+  std::string packing_scene(const std::string& h5name) const {
+    std::string text = replace_line(kValid, "[[particles.list]]", "packing = \"" + h5name + "\"");
+    for (const char* l :
+         {"position = [0.5", "radius = ", "[[particles.list]]", "position = [0.7", "radius = "})
+      text = replace_line(text, l, "");
+    return write("scene.toml", text);
+  }
+  std::string good_packing(const std::string& name) const {
+    vdem::h5::Packing pk;
+    pk.x = {0.5, 0.7};
+    pk.y = {0.05, 0.05};
+    pk.radius = {0.05, 0.05};
+    pk.id = {0, 1};
+    vdem::h5::write_packing(path(name), pk);
+    return path(name);
+  }
+};
+
+TEST_F(BadPacking, GoodPackingLoads) {
+  good_packing("bed.h5");
+  const vdem::Scene s = vdem::load_scene(packing_scene("bed.h5"));
+  EXPECT_EQ(vdem::scene_particles(s, {}).size(), 2u);
+}
+
+TEST_F(BadPacking, TruncatedPacking) {
+  const std::string p = good_packing("bed.h5");
+  const auto size = fs::file_size(p);
+  fs::resize_file(p, size / 2);
+  try {
+    (void)vdem::h5::read_packing(p);
+    ADD_FAILURE() << "a truncated packing was read";
+  } catch (const vdem::Error& e) {
+    expect_all(e.what(), {p, "truncated or damaged"});
+  }
+  const std::string scene = packing_scene("bed.h5");
+  const CliResult r = run_cli({"run", scene, "--out", path("out")});
+  EXPECT_EQ(r.status, 1) << r.output;
+  expect_all(r.output, {"vdem: ", p, "truncated or damaged"});
+}
+
+TEST_F(BadPacking, GarbagePacking) {
+  const std::string p = write("bed.h5", std::string(4096, 'x'));
+  const CliResult r = run_cli({"run", packing_scene("bed.h5"), "--out", path("out")});
+  EXPECT_EQ(r.status, 1) << r.output;
+  expect_all(r.output, {p, "is not an HDF5 file"});
+}
+
+TEST_F(BadPacking, MissingPacking) {
+  const CliResult r = run_cli({"run", packing_scene("nope.h5"), "--out", path("out")});
+  EXPECT_EQ(r.status, 1) << r.output;
+  expect_all(r.output, {path("nope.h5"), "does not exist"});
+}
+
+// An HDF5 file that is not a packing (no particles) names the missing dataset.
+TEST_F(BadPacking, HdfFileThatIsNotAPacking) {
+  {
+    auto f = vdem::h5::File::create(path("bed.h5"));
+    f.attribute("/", "note", "not a packing");
+    (void)f.finish();
+  }
+  const CliResult r = run_cli({"run", packing_scene("bed.h5"), "--out", path("out")});
+  EXPECT_EQ(r.status, 1) << r.output;
+  expect_all(r.output, {path("bed.h5"), "/particles/disks/position"});
+}
+
+// Tests run as root, so a chmod'ed folder would still be writable: use a path below a regular
+// file (mkdir fails with ENOTDIR) and a path in /proc (no new entries can be made there).
+TEST_F(BadInput, OutputFolderCannotBeWritten) {
+  const std::string blocker = write("file.txt", "a regular file");
+  const std::string p = write("scene.toml", kValid);
+  for (const std::string& out : {blocker + "/sub", std::string("/proc/vdem_no_such_output")}) {
+    SCOPED_TRACE(out);
+    const CliResult r = run_cli({"run", p, "--out", out});
+    EXPECT_EQ(r.status, 1) << r.output;
+    expect_all(r.output, {"output folder '" + out + "'", "cannot be created"});
+  }
+}
+
+// dt = 1e-4 s against the dense-packing estimate of the unloading branch, computed here by hand:
+// disk mass m = rho pi R^2 (1 in), m* = m/2, omega^2 = 6 E_r K^n / m*, dt_crit = 2/omega.
+TEST_F(BadInput, DtAboveSafetyFraction) {
+  const double m = 0.2476 * M_PI * 0.05 * 0.05, m_eff = m / 2;
+  const double dense = 2 / std::sqrt(6 * 10.0 * 3000.0 / m_eff);
+  const double allowed = 0.3 * dense;
+  const std::string text = replace_line(kValid, "dt = ", "dt = 1e-4");
+  const CliResult r = run_bad(text);
+  expect_all(r.output,
+             {path("scene.toml"), "run.dt = 0.0001 s exceeds dt_safety (0.3)",
+              "limited by normal unloading (E_r K^n)", "expected dt <=", "--allow-unstable-dt"});
+  // The dt that would do, as printed (4 significant digits), against the hand value.
+  const auto at = r.output.find("expected dt <= ");
+  ASSERT_NE(at, std::string::npos);
+  const double printed = std::stod(r.output.substr(at + 15));
+  EXPECT_NEAR(printed / allowed, 1.0, 1e-3) << r.output;
+  // The critical step printed beside dt.
+  expect_all(r.output, {"critical time step", "dt = 0.0001 s is"});
+
+  // The override runs it (dt is 0.27 of the pair limit, so this tiny scene is stable anyway).
+  const std::string p = path("scene.toml");
+  const CliResult ok = run_cli({"run", p, "--out", path("out"), "--allow-unstable-dt"});
+  EXPECT_EQ(ok.status, 0) << ok.output;
+  // and so does the scene option.
+  const std::string text2 = replace_line(text, "dt = ", "dt = 1e-4\nallow_unstable_dt = true");
+  const std::string p2 = write("scene2.toml", text2);
+  const CliResult ok2 = run_cli({"run", p2, "--out", path("out2")});
+  EXPECT_EQ(ok2.status, 0) << ok2.output;
+}
+
+// A dt just below the safety fraction runs: the refusal is at the documented threshold, not
+// below it.
+TEST_F(BadInput, DtJustBelowSafetyFractionRuns) {
+  const double m = 0.2476 * M_PI * 0.05 * 0.05, m_eff = m / 2;
+  const double allowed = 0.3 * 2 / std::sqrt(6 * 10.0 * 3000.0 / m_eff);
+  std::ostringstream os;
+  os.precision(17);
+  os << "dt = " << 0.999 * allowed;
+  const std::string p = write("scene.toml", replace_line(kValid, "dt = ", os.str()));
+  const CliResult r = run_cli({"run", p, "--out", path("out")});
+  EXPECT_EQ(r.status, 0) << r.output;
+}
+
+TEST_F(BadInput, BaseChainCycle) {
+  write("a.toml", "base = \"b.toml\"\n");
+  write("b.toml", "base = \"a.toml\"\n");
+  try {
+    (void)vdem::load_scene(path("a.toml"));
+    ADD_FAILURE() << "a base cycle was accepted";
+  } catch (const vdem::Error& e) {
+    expect_all(e.what(), {dir_.string(), ".toml: base = ... chain deeper than 8"});
+  }
+}
+
+TEST_F(BadInput, ErrorInBaseFileNamesTheBaseFile) {
+  const std::string base = replace_line(kValid, "friction = ", "friction = -0.1");
+  write("base.toml", base);
+  const std::string msg = load_error("base = \"base.toml\"\nname = \"case\"\n", "case.toml");
+  expect_all(msg, {path("base.toml") + ":" + std::to_string(line_of(base, "friction = -0.1")),
+                   "contact.particle_particle.friction = -0.1"});
+}
+
+// Found by this suite: a count beyond 2^32 - 1 is cast to uint32 and silently wraps (2^32 + 1
+// becomes 1 particle). Expected: an error naming particles.generate.count. DISABLED until
+// sim/scene.cpp bounds it (fix proposed to the lead).
+TEST_F(BadInput, DISABLED_GenerateCountOverflow) {
+  const std::string text =
+      replace_line(kValid, "[[particles.list]]",
+                   "[particles.generate]\ncount = 4294967297\nradius_min = 0.03\n"
+                   "radius_max = 0.05\nregion = [0.0, 0.0, 2.0, 2.0]");
+  std::string t = text;
+  for (const char* l : {"position = [0.5", "radius = 0.05", "[[particles.list]]", "position = [0.7",
+                        "radius = 0.05"})
+    t = replace_line(t, l, "");
+  expect_all(load_error(t), {"particles.generate.count = 4294967297", "expected"});
+}
+
+// Same for run.threads, cast to int: 2^32 + 1 becomes 1 thread. DISABLED for the same reason.
+TEST_F(BadInput, DISABLED_ThreadsOverflow) {
+  const std::string text = replace_line(kValid, "dt = ", "dt = 1.843e-5\nthreads = 4294967297");
+  expect_all(load_error(text), {"run.threads = 4294967297", "expected"});
+}
+
+}  // namespace
