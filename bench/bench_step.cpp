@@ -264,7 +264,7 @@ std::unique_ptr<LatticeSim> lattice_simulation(std::size_t n) {
     const std::size_t row = k / cols, col = k % cols;
     p.x[k] = a * (double(col) + 0.5 * double(row % 2) + 1.0);
     p.y[k] = dy * (double(row) + 1.0);
-    p.radius[k] = 0.5 * a * (1 + 0.01 * u(rng));
+    p.radius[k] = 0.5 * a * (1.005 + 0.01 * u(rng));
     p.vx[k] = 0.01 * u(rng) / std::sqrt(2.0);
     p.vy[k] = 0.01 * u(rng) / std::sqrt(2.0);
     p.id[k] = std::uint32_t(k);
@@ -325,7 +325,7 @@ void register_all() {
       ->Arg(100000)
       ->Arg(1000000)
       ->Unit(benchmark::kMillisecond)
-      ->MinTime(0.5);
+      ->Iterations(200);
 }
 
 }  // namespace

@@ -1,0 +1,125 @@
+#!/usr/bin/python3
+"""Export a vdem packing (HDF5, sim/h5io.hpp layout) to a LAMMPS data file for the punch deck.
+
+Writes DATA (atom_style sphere: id type diameter density x y z) and prints, one per line,
+`name value` pairs the deck needs (read by bench/compare_lammps.sh and passed as -var):
+
+  natoms         number of disks
+  punch_bottom   [in] punch bottom face touching the highest disk under it (face or corner),
+                 as vdem places it (sim: touching_bottom)
+  punch_left, punch_right, punch_top   [in] punch rectangle at t = 0
+  e_tsuji        restitution input of LAMMPS `damping tsuji` that gives the restitution
+                 e = 1/sqrt(E_r) of a linear spring exactly (see below)
+  k_roll         [lbf/in] LAMMPS `rolling sds` stiffness matching vdem's K^m at the mean R*
+  skin           [in] Verlet skin, 0.4 x mean radius as vdem's default
+
+Masses: vdem's disk model m = rho pi R^2 (1 in). LAMMPS 2022 read_data sets m = density 4/3 pi R^3
+also in 2d, so each disk gets density_lammps = rho pi R^2 / (4/3 pi R^3) = 3 rho / (4 R): the
+same mass. `fix nve/sphere disc` then uses I = m R^2 / 2, vdem's disk inertia.
+
+Damping: for a linear spring k with dashpot eta, m x'' + eta x' + k x = 0 has restitution
+e = exp(-pi zeta / sqrt(1 - zeta^2)), zeta = eta / (2 sqrt(m k)). LAMMPS tsuji damping uses
+eta = alpha(e_in) sqrt(m_eff k_n), i.e. zeta = alpha / 2 for every pair whatever its mass, with
+alpha(e_in) Tsuji's polynomial (fitted for Hertz). So we solve alpha(e_in) = 2 zeta_target,
+zeta_target = -ln e / sqrt(pi^2 + ln^2 e), for e = 1/sqrt(E_r).
+
+Usage: export_packing.py PACKING.h5 DATA [--rho 0.2476] [--unload-ratio 10] [--k-rolling 50]
+       [--box 0 0 10 12] [--punch-width 1] [--punch-height 1] [--punch-centre 5]
+"""
+import argparse
+import math
+import sys
+
+try:
+    import h5py
+    import numpy as np
+except ImportError as e:  # pragma: no cover - environment check
+    sys.exit(f"export_packing.py: {e}: install python3-h5py (apt-get install -y python3-h5py) "
+             "and run with /usr/bin/python3")
+
+
+def tsuji_alpha(e):
+    return (1.2728 - 4.2783 * e + 11.087 * e**2 - 22.348 * e**3 + 27.467 * e**4
+            - 18.022 * e**5 + 4.8218 * e**6)
+
+
+def tsuji_input_for(e_target):
+    """e_in with tsuji_alpha(e_in) = 2 zeta of a linear spring of restitution e_target."""
+    ln = math.log(e_target)
+    alpha = 2 * (-ln) / math.sqrt(math.pi**2 + ln**2)
+    lo, hi = 0.0, 1.0  # alpha decreases monotonically on [0, 1]
+    if not tsuji_alpha(hi) <= alpha <= tsuji_alpha(lo):
+        sys.exit(f"export_packing.py: no tsuji input gives alpha = {alpha}")
+    for _ in range(100):
+        mid = 0.5 * (lo + hi)
+        if tsuji_alpha(mid) > alpha:
+            lo = mid
+        else:
+            hi = mid
+    return 0.5 * (lo + hi), alpha
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("packing")
+    ap.add_argument("data")
+    ap.add_argument("--rho", type=float, default=0.2476)
+    ap.add_argument("--unload-ratio", type=float, default=10.0)
+    ap.add_argument("--k-rolling", type=float, default=50.0)
+    ap.add_argument("--box", type=float, nargs=4, default=[0.0, 0.0, 10.0, 12.0])
+    ap.add_argument("--punch-width", type=float, default=1.0)
+    ap.add_argument("--punch-height", type=float, default=1.0)
+    ap.add_argument("--punch-centre", type=float, default=None)
+    a = ap.parse_args()
+
+    with h5py.File(a.packing, "r") as f:
+        pos = np.asarray(f["/particles/disks/position"][...], dtype=float)
+        rad = np.asarray(f["/particles/disks/radius"][...], dtype=float)
+        status = f["/"].attrs.get("status", b"complete")
+    if isinstance(status, bytes):
+        status = status.decode()
+    if pos.ndim != 2 or pos.shape[1] != 2 or len(rad) != len(pos):
+        sys.exit(f"export_packing.py: {a.packing}: expected position [N][2] and radius [N]")
+    n = len(rad)
+    x, y = pos[:, 0], pos[:, 1]
+    xmin, ymin, xmax, ymax = a.box
+    if x.min() < xmin or x.max() > xmax or y.min() < ymin or y.max() > ymax:
+        sys.exit(f"export_packing.py: {a.packing}: a disk lies outside the box {a.box}")
+
+    mass = a.rho * math.pi * rad**2 * 1.0          # [lbf s^2/in] disk of 1 in thickness
+    dens = mass / (4.0 / 3.0 * math.pi * rad**3)   # LAMMPS read_data: m = density 4/3 pi R^3
+
+    centre = a.punch_centre if a.punch_centre is not None else 0.5 * (xmin + xmax)
+    left, right = centre - a.punch_width / 2, centre + a.punch_width / 2
+    gap = np.maximum(np.maximum(left - x, x - right), 0.0)
+    under = gap < rad
+    if not under.any():
+        sys.exit("export_packing.py: no disk lies under the punch")
+    bottom = float(np.max(y[under] + np.sqrt(rad[under]**2 - gap[under]**2)))
+
+    with open(a.data, "w") as out:
+        out.write(f"vdem packing {a.packing}: {n} disks, inch-lbf-s units\n\n")
+        out.write(f"{n} atoms\n1 atom types\n\n")
+        out.write(f"{xmin:.17g} {xmax:.17g} xlo xhi\n{ymin:.17g} {ymax:.17g} ylo yhi\n")
+        out.write("-0.5 0.5 zlo zhi\n\nAtoms # sphere\n\n")
+        for k in range(n):
+            out.write(f"{k + 1} 1 {2 * rad[k]:.17g} {dens[k]:.17g} {x[k]:.17g} {y[k]:.17g} 0\n")
+
+    e_target = 1.0 / math.sqrt(a.unload_ratio)
+    e_in, alpha = tsuji_input_for(e_target)
+    r_eff_mean = float(np.mean(rad)) / 2  # R* of two mean disks
+    print(f"natoms {n}")
+    print(f"punch_bottom {bottom:.17g}")
+    print(f"punch_left {left:.17g}")
+    print(f"punch_right {right:.17g}")
+    print(f"punch_top {bottom + a.punch_height:.17g}")
+    print(f"e_target {e_target:.17g}")
+    print(f"alpha {alpha:.17g}")
+    print(f"e_tsuji {e_in:.17g}")
+    print(f"k_roll {a.k_rolling / r_eff_mean:.17g}")
+    print(f"skin {0.4 * float(np.mean(rad)):.17g}")
+    print(f"status {status}")
+
+
+if __name__ == "__main__":
+    main()
