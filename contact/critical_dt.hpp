@@ -72,9 +72,9 @@ struct CriticalDt {
   CriticalDt out;
   out.normal_loading = critical_dt_of(c * k.k_normal, inv_m);
   out.normal_unloading = critical_dt_of(c * k.k_normal * k.unload_ratio, inv_m);
-  out.tangential = critical_dt_of(
-      c * k.k_tangential, inv_m + b.radius_i * b.radius_i * b.inv_inertia_i +
-                              b.radius_j * b.radius_j * b.inv_inertia_j);
+  out.tangential =
+      critical_dt_of(c * k.k_tangential, inv_m + b.radius_i * b.radius_i * b.inv_inertia_i +
+                                             b.radius_j * b.radius_j * b.inv_inertia_j);
   out.rolling =
       critical_dt_of(c * k.k_rolling * k.rolling_lever, b.inv_inertia_i + b.inv_inertia_j);
   return out;

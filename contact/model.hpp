@@ -99,7 +99,8 @@ struct ContactModel {
       const double f = Normal::evaluate(p.normal, h.normal, overlap).force;
       e.normal = Normal::stored_energy(p.normal, f);
     }
-    if constexpr (has_tangential) e.tangential = Tangential::stored_energy(p.tangential, h.tangential);
+    if constexpr (has_tangential)
+      e.tangential = Tangential::stored_energy(p.tangential, h.tangential);
     if constexpr (has_rolling) e.rolling = Rolling::stored_energy(p.rolling, h.rolling, r_eff);
     return e;
   }

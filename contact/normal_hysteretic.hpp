@@ -24,7 +24,9 @@ struct HystereticNormal {
         return describe("unload_ratio (E_r)", unload_ratio, "a finite number >= 1");
       return {};
     }
-    [[nodiscard]] constexpr double k_unload() const noexcept { return unload_ratio * k_load; }  // [F/L]
+    [[nodiscard]] constexpr double k_unload() const noexcept {
+      return unload_ratio * k_load;
+    }  // [F/L]
   };
   struct State {
     double max_overlap = 0;  // D [L], largest overlap of this contact so far
@@ -38,15 +40,21 @@ struct HystereticNormal {
   // Energy dissipated by loading a fresh contact to a largest overlap D: the K1 work minus what
   // the K2 line gives back, (1 - 1/E_r) K1 D^2 / 2. It depends on D alone, so the dissipation of
   // a step is exact whatever the overlap did within it.
-  [[nodiscard]] static constexpr double dissipation_at(const Params& p, double max_overlap) noexcept {
+  [[nodiscard]] static constexpr double dissipation_at(const Params& p,
+                                                       double max_overlap) noexcept {
     return 0.5 * (1 - 1 / p.unload_ratio) * p.k_load * max_overlap * max_overlap;
   }
 
-  [[nodiscard]] static constexpr Result evaluate(const Params& p, State s, double overlap) noexcept {
+  // The step's dissipation is dissipation_at(d) - dissipation_at(D), written as a product so it
+  // is exactly 0 when D does not grow and never negative (a difference of two evaluations can
+  // come out -1e-30 once the compiler contracts one of them into an FMA).
+  [[nodiscard]] static constexpr Result evaluate(const Params& p, State s,
+                                                 double overlap) noexcept {
     const double d = std::max(s.max_overlap, overlap);
     const double unload = p.k_unload() * (overlap - (1 - 1 / p.unload_ratio) * d);
     const double f = std::max(0.0, std::min(p.k_load * overlap, unload));
-    return {f, {d}, dissipation_at(p, d) - dissipation_at(p, s.max_overlap)};
+    const double grown = d - s.max_overlap;  // >= 0, exactly 0 off the loading line
+    return {f, {d}, 0.5 * (1 - 1 / p.unload_ratio) * p.k_load * grown * (d + s.max_overlap)};
   }
 
   // Elastic energy recoverable from a contact carrying `force`: it unloads along K2.

@@ -10,7 +10,7 @@ namespace vdem {
 
 struct PairLoad {
   Vec2 force = Vec2::Zero();  // [F] force on i at the contact point (j receives -force)
-  double couple = 0;          // [F L] pure couple on i, e.g. rolling resistance (j receives -couple)
+  double couple = 0;  // [F L] pure couple on i, e.g. rolling resistance (j receives -couple)
 };
 
 struct BodyLoad {

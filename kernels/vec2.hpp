@@ -19,6 +19,8 @@ using Vec2 = Eigen::Vector2d;
 }
 
 // Unit tangent of a unit normal: rotate by +90 degrees, t = (-n.y, n.x).
-[[nodiscard]] inline Vec2 perp(const Vec2& n) noexcept { return {-n.y(), n.x()}; }
+[[nodiscard]] inline Vec2 perp(const Vec2& n) noexcept {
+  return {-n.y(), n.x()};
+}
 
 }  // namespace vdem
