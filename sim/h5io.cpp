@@ -866,6 +866,17 @@ void write_packing(const std::string& path, const Packing& p, bool overwrite) {
   }
   if (!p.omega.empty()) f.write("/particles/disks/omega", p.omega, {n}, "rad/s");
   if (!p.rotation.empty()) f.write("/particles/disks/rotation", p.rotation, {n}, "rad");
+  const std::size_t m = p.contact_a.size();
+  if (p.contact_b.size() != m || p.contact_max_overlap.size() != m ||
+      p.contact_tangential.size() != m || p.contact_rolling.size() != m)
+    throw Error("packing " + quote(path) + ": the contact history arrays differ in length");
+  if (m) {
+    f.write("/contacts/history/a", p.contact_a, {m}, "1");
+    f.write("/contacts/history/b", p.contact_b, {m}, "1");
+    f.write("/contacts/history/max_overlap", p.contact_max_overlap, {m}, "in");
+    f.write("/contacts/history/tangential", p.contact_tangential, {m}, "lbf");
+    f.write("/contacts/history/rolling", p.contact_rolling, {m}, "lbf");
+  }
   f.attribute("/parameters", "kind", "packing");
   f.attributes("/parameters", p.attributes);
   f.finish();
@@ -935,6 +946,20 @@ Packing read_packing(const std::string& path) {
     vector_of(d, v.shape);
     finite(d, v.data);
     (std::string(name) == "omega" ? p.omega : p.rotation) = std::move(v.data);
+  }
+  if (r.exists("/contacts/history/a")) {
+    p.contact_a = r.read_int("/contacts/history/a").data;
+    p.contact_b = r.read_int("/contacts/history/b").data;
+    p.contact_max_overlap = r.read("/contacts/history/max_overlap").data;
+    p.contact_tangential = r.read("/contacts/history/tangential").data;
+    p.contact_rolling = r.read("/contacts/history/rolling").data;
+    const std::size_t m = p.contact_a.size();
+    if (p.contact_b.size() != m || p.contact_max_overlap.size() != m ||
+        p.contact_tangential.size() != m || p.contact_rolling.size() != m)
+      throw Error(where + ": /contacts/history arrays differ in length (expected one length)");
+    finite("/contacts/history/max_overlap", p.contact_max_overlap);
+    finite("/contacts/history/tangential", p.contact_tangential);
+    finite("/contacts/history/rolling", p.contact_rolling);
   }
   if (r.exists("/parameters")) {
     p.attributes = r.attributes("/parameters");

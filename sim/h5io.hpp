@@ -211,7 +211,13 @@ struct Packing {
   std::vector<double> vx, vy;    // [in/s] optional: empty = not stored
   std::vector<double> omega;     // [rad/s] optional
   std::vector<double> rotation;  // [rad] optional, cumulative angle
-  Attributes attributes;         // e.g. seed, settle criterion, final kinetic energy
+  // Contact history of the settled bed (optional, all of one length M): the contact of particle
+  // id contact_a with particle id contact_b (>= 0) or with wall w (contact_b = -1 - w), its
+  // largest overlap D [in], tangential spring f_s [lbf] and rolling spring m_c [lbf]. Without it
+  // a loaded bed would restart on the loading branch, out of equilibrium.
+  std::vector<std::int64_t> contact_a, contact_b;
+  std::vector<double> contact_max_overlap, contact_tangential, contact_rolling;
+  Attributes attributes;  // e.g. seed, settle criterion, final kinetic energy
 };
 
 void write_packing(const std::string& path, const Packing& packing, bool overwrite = false);

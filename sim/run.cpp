@@ -11,6 +11,7 @@
 #include <thread>
 #include <variant>
 
+#include "build.hpp"
 #include "error.hpp"
 #include "h5io.hpp"
 #include "integrators/gear.hpp"
@@ -56,28 +57,34 @@ double unit(std::mt19937_64& g) {
   return double(g() >> 11) * 0x1.0p-53;
 }
 
+// Rows filled left to right with each disk's own diameter plus a small gap, rows one largest
+// diameter apart: a dense start, so the drop is short and impacts stay gentle (a loose lattice
+// would drop the top of a 7503-disk column from 8 in, at up to 80 in/s).
 Particles generate_particles(const GeneratedParticles& gp, const std::string& file) {
-  const double spacing = 2 * gp.radius_max * 1.05;
-  const double w = gp.region[2] - gp.region[0], h = gp.region[3] - gp.region[1];
-  const auto cols = std::size_t(std::floor(w / spacing));
-  const auto rows = std::size_t(std::floor(h / spacing));
-  if (cols * rows < gp.count) {
-    std::ostringstream os;
-    os << file << ": particles.generate.region holds " << cols * rows
-       << " lattice sites of spacing " << spacing << " but count = " << gp.count
-       << ": expected a taller region";
-    throw Error(os.str());
-  }
+  const double gap = 0.02 * gp.radius_max;
+  const double pitch = 2 * gp.radius_max + gap;
   std::mt19937_64 rng(gp.seed);
   Particles p;
   p.resize(gp.count);
-  const double jitter = 0.5 * (spacing - 2 * gp.radius_max);
+  double x = gp.region[0], y = gp.region[1] + 0.5 * pitch;
   for (std::size_t k = 0; k < gp.count; ++k) {
-    const std::size_t row = k / cols, col = k % cols;
-    p.radius[k] = gp.radius_min + (gp.radius_max - gp.radius_min) * unit(rng);
-    p.x[k] = gp.region[0] + spacing * (double(col) + 0.5) + jitter * (2 * unit(rng) - 1);
-    p.y[k] = gp.region[1] + spacing * (double(row) + 0.5) + jitter * (2 * unit(rng) - 1);
+    const double r = gp.radius_min + (gp.radius_max - gp.radius_min) * unit(rng);
+    if (x + 2 * r + gap > gp.region[2]) {
+      x = gp.region[0];
+      y += pitch;
+    }
+    if (y + 0.5 * pitch > gp.region[3]) {
+      std::ostringstream os;
+      os << file << ": particles.generate.region [" << gp.region[0] << ", " << gp.region[1] << ", "
+         << gp.region[2] << ", " << gp.region[3] << "] holds only " << k
+         << " of count = " << gp.count << " disks in rows: expected a taller region";
+      throw Error(os.str());
+    }
+    p.radius[k] = r;
+    p.x[k] = x + gap + r;
+    p.y[k] = y + 0.25 * gap * (2 * unit(rng) - 1);
     p.id[k] = std::uint32_t(k);
+    x += 2 * r + gap;
   }
   return p;
 }
@@ -133,16 +140,6 @@ void check_initial(const Particles& p, const Scene& s, const std::string& source
   }
 }
 
-template <class Model>
-typename Model::Params params_for(const ContactLaw& l) {
-  typename Model::Params p{};
-  p.normal = {l.k_normal, l.unload_ratio};
-  if constexpr (Model::has_tangential) p.tangential = {l.k_tangential, l.friction};
-  if constexpr (Model::has_rolling)
-    p.rolling = {l.k_rolling, l.rolling_friction, l.rolling_lever_scale, l.rolling_lever_fixed};
-  return p;
-}
-
 // The models a scene can map to: what it does not need, it does not run.
 using PairChoice = std::variant<FrictionlessModel, NoRollingModel, PaperModel>;
 using WallChoice = std::variant<NoRollingModel, PaperModel>;
@@ -164,35 +161,6 @@ StepperChoice choose_stepper(IntegratorKind k) {
     case IntegratorKind::velocity_verlet: break;
   }
   return VelocityVerlet{};
-}
-
-std::vector<HalfPlane> make_walls(const Scene& s) {
-  std::vector<HalfPlane> w;
-  for (const Wall& x : s.walls)
-    w.push_back({{x.point[0], x.point[1]}, {x.normal[0], x.normal[1]}, Vec2::Zero()});
-  return w;
-}
-
-template <class PM, class WM>
-typename Simulation<PM, WM>::Config make_config(const Scene& s, const ContactLaw& pp,
-                                                const ContactLaw& pw, const ContactLaw& pu,
-                                                double dt, double mean_radius) {
-  typename Simulation<PM, WM>::Config c;
-  c.pair = params_for<PM>(pp);
-  c.wall = params_for<WM>(pw);
-  c.punch = params_for<WM>(pu);
-  c.gravity = {s.gravity[0], s.gravity[1]};
-  c.dt = dt;
-  c.skin = s.skin > 0 ? s.skin : 0.4 * mean_radius;
-  c.domain = Box{s.domain[0], s.domain[1], s.domain[2], s.domain[3]};
-  c.max_overlap_ratio = s.max_overlap_fraction;
-  return c;
-}
-
-double mean_radius(const Particles& p) {
-  double sum = 0;
-  for (double r : p.radius) sum += r;
-  return p.size() ? sum / double(p.size()) : 1;
 }
 
 void set_threads(const Scene& s, const RunOptions& o) {
@@ -275,6 +243,13 @@ std::string deposit_with(const Scene& s, const RunOptions& o, Particles p,
   pk.vx = q.vx;
   pk.vy = q.vy;
   pk.omega = q.omega;
+  for (const auto& r : sim.export_history()) {
+    pk.contact_a.push_back(r.a);
+    pk.contact_b.push_back(r.b);
+    pk.contact_max_overlap.push_back(r.max_overlap);
+    pk.contact_tangential.push_back(r.tangential);
+    pk.contact_rolling.push_back(r.rolling);
+  }
   pk.attributes["deposition_key"] = deposition_key(s);
   pk.attributes["seed"] = std::int64_t(s.generate ? s.generate->seed : 0);
   pk.attributes["settled"] = std::int64_t(settled);
@@ -350,6 +325,7 @@ struct Observer {
 
 template <class PM, class WM, class Stepper>
 RunSummary run_with(const Scene& s, const RunOptions& o, Particles p, const std::string& packing) {
+  const std::vector<ContactHistoryRecord> history = packing_history(packing);
   const std::string folder = o.output_folder.empty() ? s.output.folder : o.output_folder;
   std::error_code ec;
   fs::create_directories(folder, ec);
@@ -360,19 +336,7 @@ RunSummary run_with(const Scene& s, const RunOptions& o, Particles p, const std:
   const double rmean = mean_radius(p);
   auto cfg =
       make_config<PM, WM>(s, s.particle_particle, s.particle_wall, s.particle_punch, s.dt, rmean);
-  std::optional<PunchBody> punch;
-  if (s.punch) {
-    PunchBody b;
-    b.width = s.punch->width;
-    b.height = s.punch->height;
-    b.centre_x = s.punch->centre_x;
-    b.velocity = {s.punch->velocity[0], s.punch->velocity[1]};
-    b.bottom0 = s.punch->bottom ? *s.punch->bottom
-                                : Simulation<PM, WM>::touching_bottom(p, b.centre_x, b.width);
-    if (!std::isfinite(b.bottom0))
-      throw Error(s.file + ": punch.bottom is unset and no particle lies under the punch to touch");
-    punch = b;
-  }
+  const std::optional<PunchBody> punch = place_punch(s, p);
   std::fill(p.angle.begin(), p.angle.end(), 0.0);  // rotation is counted from the start of the run
   const std::size_t n = p.size();
 
@@ -410,8 +374,11 @@ RunSummary run_with(const Scene& s, const RunOptions& o, Particles p, const std:
 
   Simulation<PM, WM> sim(std::move(p), make_walls(s), punch, cfg);
   Stepper stepper;
-  stepper.initialize(sim, 0.0);
-  sim.prime_history();
+  stepper.initialize(sim, 0.0);  // builds the contact lists
+  if (!history.empty()) {
+    sim.import_history(history);
+    stepper.initialize(sim, 0.0);  // forces from the restored history
+  }
   sim.reset_ledger();
   Observer obs{file};
   const double dt = s.dt;
@@ -500,6 +467,16 @@ auto dispatch(const Scene& s, const ContactLaw& pp, const ContactLaw& pw, const 
 
 }  // namespace
 
+std::vector<ContactHistoryRecord> packing_history(const std::string& path) {
+  std::vector<ContactHistoryRecord> out;
+  if (path.empty()) return out;
+  const h5::Packing pk = h5::read_packing(path);
+  for (std::size_t k = 0; k < pk.contact_a.size(); ++k)
+    out.push_back({pk.contact_a[k], pk.contact_b[k], pk.contact_max_overlap[k],
+                   pk.contact_tangential[k], pk.contact_rolling[k]});
+  return out;
+}
+
 std::string deposition_key(const Scene& s) {
   std::ostringstream os;
   os.precision(17);
@@ -508,6 +485,7 @@ std::string deposition_key(const Scene& s) {
        << l.k_rolling << ' ' << l.rolling_friction << ' ' << l.rolling_lever_scale << ' '
        << l.rolling_lever_fixed << ';';
   };
+  os << "packing-v2;";  // v2: packings carry their contact history
   if (s.generate) {
     const auto& g = *s.generate;
     os << g.count << ' ' << g.radius_min << ' ' << g.radius_max << ' ' << g.seed << ' '

@@ -9,6 +9,7 @@
 #include "contact/critical_dt.hpp"
 #include "particles.hpp"
 #include "scene.hpp"
+#include "simulation.hpp"
 
 namespace vdem {
 
@@ -54,6 +55,9 @@ std::string deposit(const Scene& s, const RunOptions& o, const std::string& pack
 [[nodiscard]] std::string deposition_key(const Scene& s);
 
 RunSummary run_scene(const Scene& s, const RunOptions& o);
+
+// The contact history saved with a packing (empty for a packing without one or an empty path).
+[[nodiscard]] std::vector<ContactHistoryRecord> packing_history(const std::string& path);
 
 // Set by SIGINT/SIGTERM: the time loop stops at the next step, keeps what it recorded and says so.
 extern std::atomic<int> stop_signal;

@@ -46,6 +46,26 @@ struct PunchBody {
   }
 };
 
+// The lowest bottom-face height of a punch of this width centred at centre_x that overlaps no
+// particle: the punch then touches the highest particle under it, by its face or a corner.
+[[nodiscard]] inline double touching_bottom(const Particles& p, double centre_x, double width) {
+  double bottom = -std::numeric_limits<double>::infinity();
+  const double l = centre_x - width / 2, r = centre_x + width / 2;
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    const double R = p.radius[k];
+    const double dx = p.x[k] < l ? l - p.x[k] : (p.x[k] > r ? p.x[k] - r : 0.0);
+    if (dx >= R) continue;
+    bottom = std::max(bottom, p.y[k] + std::sqrt(R * R - dx * dx));  // face or corner touch
+  }
+  return bottom;
+}
+
+// One contact's history by particle identity (see Simulation::export_history).
+struct ContactHistoryRecord {
+  std::int64_t a, b;                                    // particle ids; b = -1 - w for wall w
+  double max_overlap = 0, tangential = 0, rolling = 0;  // [L], [F], [F]
+};
+
 struct EnergyLedger {  // [F L]
   double kinetic = 0, potential = 0;
   StoredEnergy stored;
@@ -64,7 +84,7 @@ struct StepStats {
   std::size_t rebuilds = 0;
   std::size_t pairs = 0;         // candidate pairs in the list
   std::size_t contacts = 0;      // touching pairs at the last evaluation
-  double max_overlap_ratio = 0;  // max overlap / R* at the last evaluation
+  double max_overlap_ratio = 0;  // max overlap / smaller radius at the last evaluation
 };
 
 template <class PairModel, class WallModel>
@@ -79,7 +99,7 @@ class Simulation {
     double skin = 0;              // [L]
     Box domain{};
     double local_damping = 0;        // Cundall local damping [-], 0 = off (deposition only)
-    double max_overlap_ratio = 0.5;  // runaway guard: overlap / R*
+    double max_overlap_ratio = 0.5;  // runaway guard: overlap / smaller radius
   };
 
   Simulation(Particles p, std::vector<HalfPlane> walls, std::optional<PunchBody> punch, Config c)
@@ -153,22 +173,76 @@ class Simulation {
     e.stored = stored_energy();
     return e;
   }
-  // Give every touching contact that has no history (a packing loaded from a file) the history of
-  // a contact loaded monotonically to its present overlap: D = overlap, springs unloaded. Without
-  // it the first step would book the whole loading hysteresis of the bed as dissipated.
-  // Call after the first compute_forces (which builds the lists), before reset_ledger.
-  void prime_history() {
+  // Contact history by particle identity, for saving a settled bed and restoring it: b >= 0 is
+  // a particle id, b = -1 - w the wall w. Only contacts with a history are listed.
+  using HistoryRecord = ContactHistoryRecord;
+  [[nodiscard]] std::vector<HistoryRecord> export_history() const {
+    std::vector<HistoryRecord> out;
     const auto pairs = nb_.pairs();
-    for (std::size_t k = 0; k < pairs.size(); ++k) {
-      const auto g = disk_disk(disk(pairs[k].i), disk(pairs[k].j));
-      auto& h = pair_history_[k].normal.max_overlap;
-      if (g.in_contact() && h == 0) h = g.k.overlap;
+    auto record = [&out](std::int64_t a, std::int64_t b, const auto& h) {
+      using H = std::decay_t<decltype(h)>;
+      HistoryRecord r{a, b, h.normal.max_overlap, 0, 0};
+      if constexpr (requires { h.tangential.force; }) r.tangential = h.tangential.force;
+      if constexpr (requires { h.rolling.moment; }) r.rolling = h.rolling.moment;
+      (void)sizeof(H);
+      if (r.max_overlap > 0) out.push_back(r);
+    };
+    for (std::size_t k = 0; k < pairs.size() && k < pair_history_.size(); ++k)
+      record(p_.id[pairs[k].i], p_.id[pairs[k].j], pair_history_[k]);
+    for (std::size_t c = 0; c < wall_cand_.size() && c < wall_history_.size(); ++c)
+      record(p_.id[wall_cand_[c].particle], -1 - std::int64_t(wall_cand_[c].wall),
+             wall_history_[c]);
+    return out;
+  }
+  // Restore saved history onto the current candidate lists (call after the first compute_forces,
+  // which builds them, then evaluate forces again). Laws this model lacks ignore their fields.
+  // Returns the number of records placed.
+  std::size_t import_history(std::span<const HistoryRecord> records) {
+    std::vector<std::int64_t> index_of_id;
+    for (std::size_t k = 0; k < p_.size(); ++k) {
+      if (index_of_id.size() <= p_.id[k]) index_of_id.resize(p_.id[k] + 1, -1);
+      index_of_id[p_.id[k]] = std::int64_t(k);
     }
-    for (std::size_t c = 0; c < wall_cand_.size(); ++c) {
-      const auto g = disk_half_plane(disk(wall_cand_[c].particle), walls_[wall_cand_[c].wall]);
-      auto& h = wall_history_[c].normal.max_overlap;
-      if (g.in_contact() && h == 0) h = g.k.overlap;
+    auto index = [&](std::int64_t id) {
+      return id >= 0 && std::size_t(id) < index_of_id.size() ? index_of_id[std::size_t(id)] : -1;
+    };
+    auto fill = [](auto& h, const HistoryRecord& r) {
+      h.normal.max_overlap = r.max_overlap;
+      if constexpr (requires { h.tangential.force; }) h.tangential.force = r.tangential;
+      if constexpr (requires { h.rolling.moment; }) h.rolling.moment = r.rolling;
+    };
+    const auto pairs = nb_.pairs();
+    std::size_t placed = 0;
+    for (const HistoryRecord& r : records) {
+      const std::int64_t a = index(r.a);
+      if (a < 0) continue;
+      if (r.b >= 0) {
+        std::int64_t b = index(r.b);
+        if (b < 0) continue;
+        const PairIndex q{std::uint32_t(std::min(a, b)), std::uint32_t(std::max(a, b))};
+        auto it = std::lower_bound(pairs.begin(), pairs.end(), q,
+                                   [](const PairIndex& x, const PairIndex& y) {
+                                     return x.i != y.i ? x.i < y.i : x.j < y.j;
+                                   });
+        if (it == pairs.end() || it->i != q.i || it->j != q.j) continue;
+        auto& h = pair_history_[std::size_t(it - pairs.begin())];
+        fill(h, r);
+        // The spring sign convention is for (i, j) = (a, b); a reversed pair flips it.
+        if (q.i != std::uint32_t(a)) {
+          if constexpr (PairModel::has_tangential) h.tangential.force = -h.tangential.force;
+          if constexpr (PairModel::has_rolling) h.rolling.moment = -h.rolling.moment;
+        }
+        ++placed;
+      } else {
+        const auto w = std::uint32_t(-1 - r.b);
+        for (std::size_t c = 0; c < wall_cand_.size(); ++c)
+          if (wall_cand_[c].particle == std::uint32_t(a) && wall_cand_[c].wall == w) {
+            fill(wall_history_[c], r);
+            ++placed;
+          }
+      }
     }
+    return placed;
   }
   // Start the energy balance from the current state (e.g. when the punch starts).
   void reset_ledger() {
@@ -184,10 +258,6 @@ class Simulation {
     double normal_force, tangential_force;
   };
   [[nodiscard]] std::vector<ContactRecord> contact_records() const;
-
-  // Time the punch's bottom face first touches particle material beneath it, for a punch placed
-  // with `bottom0` (used to start the punch touching the highest particle under it).
-  [[nodiscard]] static double touching_bottom(const Particles& p, double centre_x, double width);
 
  private:
   static constexpr std::size_t chunk = 1024;  // fixed reduction blocks: thread-count independent
@@ -370,7 +440,7 @@ class Simulation {
         pair_next_[k] = r.next;
         diss += r.dissipated;
         ++contacts;
-        worst = std::max(worst, g.k.overlap / g.k.r_eff);
+        worst = std::max(worst, g.k.overlap / std::min(p_.radius[q.i], p_.radius[q.j]));
       }
       chunk_diss_[ch] = diss;
       chunk_contacts_[ch] = contacts;
@@ -392,10 +462,11 @@ class Simulation {
     if (worst > guard) {
       for (std::size_t k = 0; k < np; ++k) {
         const auto g = disk_disk(disk(pairs[k].i), disk(pairs[k].j));
-        if (g.in_contact() && g.k.overlap / g.k.r_eff > guard) {
+        const double rmin = std::min(p_.radius[pairs[k].i], p_.radius[pairs[k].j]);
+        if (g.in_contact() && g.k.overlap / rmin > guard) {
           std::ostringstream os;
-          os << "overlap " << g.k.overlap << " is " << g.k.overlap / g.k.r_eff
-             << " of R* = " << g.k.r_eff << ", beyond max_overlap_fraction = " << guard
+          os << "overlap " << g.k.overlap << " is " << g.k.overlap / rmin
+             << " of the smaller radius " << rmin << ", beyond max_overlap_fraction = " << guard
              << " (time step too large or stiffness too small?)";
           fail_contact(pairs[k].i, pairs[k].j, os.str());
         }
@@ -613,20 +684,6 @@ auto Simulation<PairModel, WallModel>::contact_records() const -> std::vector<Co
     }
   }
   return out;
-}
-
-template <class PairModel, class WallModel>
-double Simulation<PairModel, WallModel>::touching_bottom(const Particles& p, double centre_x,
-                                                         double width) {
-  double bottom = -std::numeric_limits<double>::infinity();
-  const double l = centre_x - width / 2, r = centre_x + width / 2;
-  for (std::size_t k = 0; k < p.size(); ++k) {
-    const double R = p.radius[k];
-    const double dx = p.x[k] < l ? l - p.x[k] : (p.x[k] > r ? p.x[k] - r : 0.0);
-    if (dx >= R) continue;
-    bottom = std::max(bottom, p.y[k] + std::sqrt(R * R - dx * dx));  // face or corner touch
-  }
-  return bottom;
 }
 
 }  // namespace vdem

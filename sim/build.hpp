@@ -1,0 +1,79 @@
+// vdem — building a Simulation from a scene: kernel Params from the scene's laws, walls, the
+// punch placed touching the highest particle under it. Used by `vdem run`, tests and benchmarks.
+#pragma once
+
+#include <cmath>
+#include <optional>
+#include <vector>
+
+#include "error.hpp"
+#include "scene.hpp"
+#include "simulation.hpp"
+
+namespace vdem {
+
+template <class Model>
+[[nodiscard]] typename Model::Params params_for(const ContactLaw& l) {
+  typename Model::Params p{};
+  p.normal = {l.k_normal, l.unload_ratio};
+  if constexpr (Model::has_tangential) p.tangential = {l.k_tangential, l.friction};
+  if constexpr (Model::has_rolling)
+    p.rolling = {l.k_rolling, l.rolling_friction, l.rolling_lever_scale, l.rolling_lever_fixed};
+  return p;
+}
+
+[[nodiscard]] inline std::vector<HalfPlane> make_walls(const Scene& s) {
+  std::vector<HalfPlane> w;
+  for (const Wall& x : s.walls)
+    w.push_back({{x.point[0], x.point[1]}, {x.normal[0], x.normal[1]}, Vec2::Zero()});
+  return w;
+}
+
+template <class PM, class WM>
+[[nodiscard]] typename Simulation<PM, WM>::Config make_config(const Scene& s, const ContactLaw& pp,
+                                                              const ContactLaw& pw,
+                                                              const ContactLaw& pu, double dt,
+                                                              double mean_radius) {
+  typename Simulation<PM, WM>::Config c;
+  c.pair = params_for<PM>(pp);
+  c.wall = params_for<WM>(pw);
+  c.punch = params_for<WM>(pu);
+  c.gravity = {s.gravity[0], s.gravity[1]};
+  c.dt = dt;
+  c.skin = s.skin > 0 ? s.skin : 0.4 * mean_radius;
+  c.domain = Box{s.domain[0], s.domain[1], s.domain[2], s.domain[3]};
+  c.max_overlap_ratio = s.max_overlap_fraction;
+  return c;
+}
+
+[[nodiscard]] inline double mean_radius(const Particles& p) {
+  double sum = 0;
+  for (double r : p.radius) sum += r;
+  return p.size() ? sum / double(p.size()) : 1;
+}
+
+// The scene's punch, its bottom face at the scene's `bottom` or touching the highest particle
+// under it (face or corner).
+[[nodiscard]] inline std::optional<PunchBody> place_punch(const Scene& s, const Particles& p) {
+  if (!s.punch) return std::nullopt;
+  PunchBody b;
+  b.width = s.punch->width;
+  b.height = s.punch->height;
+  b.centre_x = s.punch->centre_x;
+  b.velocity = {s.punch->velocity[0], s.punch->velocity[1]};
+  b.bottom0 = s.punch->bottom ? *s.punch->bottom : touching_bottom(p, b.centre_x, b.width);
+  if (!std::isfinite(b.bottom0))
+    throw Error(s.file + ": punch.bottom is unset and no particle lies under the punch to touch");
+  return b;
+}
+
+// The scene's punch-phase simulation of particles p (from scene_particles), ready for a stepper.
+template <class PM, class WM>
+[[nodiscard]] Simulation<PM, WM> build_simulation(const Scene& s, Particles p) {
+  auto cfg = make_config<PM, WM>(s, s.particle_particle, s.particle_wall, s.particle_punch, s.dt,
+                                 mean_radius(p));
+  auto punch = place_punch(s, p);
+  return Simulation<PM, WM>(std::move(p), make_walls(s), punch, cfg);
+}
+
+}  // namespace vdem

@@ -1,0 +1,4 @@
+vdem_test(NAME test_scene_punch SOURCES test_scene_punch.cpp LABELS regression LIBS vdem_sim)
+target_compile_definitions(test_scene_punch PRIVATE
+  VDEM_TEST_SCENE="${CMAKE_CURRENT_SOURCE_DIR}/tiny_punch.toml"
+  VDEM_TEST_REFERENCE="${CMAKE_CURRENT_SOURCE_DIR}/tiny_punch_reference.csv")
