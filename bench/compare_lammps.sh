@@ -225,4 +225,6 @@ LAMMPS                   $(printf '%21s' "$ll")   $(printf '%20s' "$lc")
 ratio LAMMPS / vdem      $(printf '%21s' "$(ratio "$ll" "$vl")")   $(printf '%20s' "$(ratio "$lc" "$vc")")
 runs (loop, vdem)        ${vdem_loop[*]}
 runs (loop, LAMMPS)      ${lmp_loop[*]}
+runs (cpu, vdem)         ${vdem_cpu[*]}
+runs (cpu, LAMMPS)       ${lmp_cpu[*]}
 EOF
