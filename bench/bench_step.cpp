@@ -7,7 +7,8 @@
 // either it is deposited once (vdem::deposit on base.toml, a few minutes) into
 // <build>/bench-cache/ and reused while its deposition key matches.
 //
-// Every run starts from the same settled state at t = 0 (punch touching the bed), so repeated runs
+// Every run starts from the same settled state at t = 0 (punch touching the bed, contact history
+// restored from the packing), so repeated runs
 // time the same steps. Counters:
 //   per_particle_step = time per iteration / N (CPU time of the calling thread unless the benchmark
 //                       says UseRealTime), in seconds with an SI prefix;
@@ -146,8 +147,8 @@ double punch_touching_bottom(const vdem::Particles& p, double centre_x, double w
 template <class PM>
 using PunchSim = vdem::Simulation<PM, vdem::NoRollingModel>;
 
-// The punch run of `case_file` on the settled bed, set up as vdem run does (history primed,
-// ledger reset), forces evaluated at t = 0.
+// The punch run of `case_file` on the settled bed, set up as vdem run does (history restored,
+// ledger reset), forces evaluated at t = 0 with the packing's contact history.
 template <class PM>
 std::unique_ptr<PunchSim<PM>> punch_simulation(const char* case_file) {
   static std::map<std::string, vdem::Scene> scenes;
@@ -176,8 +177,14 @@ std::unique_ptr<PunchSim<PM>> punch_simulation(const char* case_file) {
   b.velocity = {s.punch->velocity[0], s.punch->velocity[1]};
   b.bottom0 = punch_touching_bottom(p, b.centre_x, b.width);
   auto sim = std::make_unique<PunchSim<PM>>(std::move(p), std::move(walls), b, c);
+  // As vdem run: build the lists, restore the packing's contact history, forces from it.
+  static const std::vector<vdem::ContactHistoryRecord> history =
+      vdem::packing_history(packing_file());
   vdem::VelocityVerlet().initialize(*sim, 0.0);
-  sim->prime_history();
+  if (!history.empty()) {
+    sim->import_history(history);
+    vdem::VelocityVerlet().initialize(*sim, 0.0);
+  }
   sim->reset_ledger();
   return sim;
 }
@@ -282,8 +289,7 @@ std::unique_ptr<LatticeSim> lattice_simulation(std::size_t n) {
   c.max_overlap_ratio = s.max_overlap_fraction;
   auto sim =
       std::make_unique<LatticeSim>(std::move(p), std::vector<vdem::HalfPlane>{}, std::nullopt, c);
-  vdem::VelocityVerlet().initialize(*sim, 0.0);
-  sim->prime_history();
+  vdem::VelocityVerlet().initialize(*sim, 0.0);  // new contacts: no history
   return sim;
 }
 
