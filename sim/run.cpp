@@ -151,7 +151,9 @@ PairChoice choose_pair(const ContactLaw& l) {
   return FrictionlessModel{};
 }
 WallChoice choose_wall(const ContactLaw& w, const ContactLaw& pu, bool rolling) {
-  if (rolling && (w.k_rolling > 0 || pu.k_rolling > 0)) return PaperModel{};
+  // Walls and punch share one model: rolling only when both have it (a rolling law with K^m = 0
+  // would divide by zero in its energy terms).
+  if (rolling && w.k_rolling > 0 && pu.k_rolling > 0) return PaperModel{};
   return NoRollingModel{};
 }
 StepperChoice choose_stepper(IntegratorKind k) {
@@ -454,7 +456,8 @@ RunSummary run_with(const Scene& s, const RunOptions& o, Particles p, const std:
   file.attribute("/", "energy_residual", sum.energy_residual);
   file.attribute("/", "energy_scale", sum.energy_scale);
   sum.results = file.finish();
-  h5::write_xdmf(sum.results, (fs::path(sum.results).replace_extension(".xdmf")).string());
+  if (h5::Reader::open(sum.results).exists("/particles/disks/position/value"))  // snapshots to show
+    h5::write_xdmf(sum.results, (fs::path(sum.results).replace_extension(".xdmf")).string());
   return sum;
 }
 

@@ -191,6 +191,8 @@ class Table {
 };
 
 toml::table parse_file(const std::string& path) {
+  if (fs::exists(path) && !fs::is_regular_file(path))
+    throw Error(path + ": cannot read the scene file (not a regular file)");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(path + ": cannot open the scene file (" + std::strerror(errno) + ")");
   std::stringstream ss;
@@ -314,7 +316,12 @@ Scene scene_from_table(const toml::table& root, const std::string& file_label) {
     if (auto g = p->sub("generate")) {
       ++sources;
       GeneratedParticles gp;
-      gp.count = std::uint32_t(g->integer("count", std::nullopt, 0));
+      {
+        const std::int64_t count = g->integer("count", std::nullopt, 0);
+        if (count > 100'000'000)  // far beyond any 2D run here; also keeps ids within uint32
+          g->fail("count", g->node("count"), "an integer between 0 and 100000000");
+        gp.count = std::uint32_t(count);
+      }
       gp.radius_min = g->positive("radius_min");
       gp.radius_max = g->positive("radius_max");
       if (gp.radius_max < gp.radius_min)
@@ -431,7 +438,11 @@ Scene scene_from_table(const toml::table& root, const std::string& file_label) {
     s.skin = r->non_negative("skin", 0.0);
     s.max_overlap_fraction = r->number("max_overlap_fraction", 0.5, "a number in (0, 1]",
                                        [](double x) { return x > 0 && x <= 1; });
-    s.threads = int(r->integer("threads", 0, 0));
+    {
+      const std::int64_t threads = r->integer("threads", 0, 0);
+      if (threads > 4096) r->fail("threads", r->node("threads"), "an integer between 0 and 4096");
+      s.threads = int(threads);
+    }
     s.checkpoint_every = r->non_negative("checkpoint_every", 0.0);
     r->finish();
   }

@@ -287,7 +287,7 @@ class Simulation {
 
   [[noreturn]] void fail_contact(std::int64_t i, std::int64_t j, const std::string& what) const {
     std::ostringstream os;
-    os << "runaway at step " << steps_ << " (t = " << eval_time_ << "): contact of particle id "
+    os << "runaway at step " << steps_ + 1 << " (t = " << eval_time_ << "): contact of particle id "
        << p_.id[std::size_t(i)];
     if (j >= 0)
       os << " with particle id " << p_.id[std::size_t(j)];
@@ -306,7 +306,7 @@ class Simulation {
       const std::size_t k = res.particle;
       std::ostringstream os;
       os << "particle id " << p_.id[k] << " left the domain [" << dom.xmin << ", " << dom.ymin
-         << ", " << dom.xmax << ", " << dom.ymax << "] at step " << steps_ << " (t = " << t
+         << ", " << dom.xmax << ", " << dom.ymax << "] at step " << steps_ + 1 << " (t = " << t
          << "): position (" << p_.x[k] << ", " << p_.y[k] << "), velocity (" << p_.vx[k] << ", "
          << p_.vy[k] << ")";
       throw Error(os.str());
@@ -559,7 +559,7 @@ class Simulation {
     for (std::size_t k = 0; k < n; ++k) {
       if (!std::isfinite(p_.fx[k]) || !std::isfinite(p_.fy[k]) || !std::isfinite(p_.torque[k])) {
         std::ostringstream os;
-        os << "runaway at step " << steps_ << " (t = " << eval_time_ << "): particle id "
+        os << "runaway at step " << steps_ + 1 << " (t = " << eval_time_ << "): particle id "
            << p_.id[k] << " has a non-finite force (" << p_.fx[k] << ", " << p_.fy[k]
            << ") or torque " << p_.torque[k];
         throw Error(os.str());

@@ -197,8 +197,8 @@ TEST_F(BadInput, UnreadableSceneFile) {
 }
 // ...but for the wrong reason: the read of a directory fails silently, the text is empty, and the
 // message is "dir.toml:1: particles is missing". Expected: that the file cannot be read.
-// DISABLED until sim/scene.cpp parse_file checks the read (fix proposed to the lead).
-TEST_F(BadInput, DISABLED_UnreadableSceneFileSaysSo) {
+// Fixed: parse_file refuses a non-regular file.
+TEST_F(BadInput, UnreadableSceneFileSaysSo) {
   fs::create_directories(path("dir.toml"));
   const CliResult r = run_cli({"run", path("dir.toml")});
   expect_all(r.output, {path("dir.toml"), "cannot"});
@@ -206,8 +206,8 @@ TEST_F(BadInput, DISABLED_UnreadableSceneFileSaysSo) {
 
 // Found by this suite: a run without snapshots (no output.snapshot_every nor
 // snapshot_indentations) completes, then fails in write_xdmf ("no snapshots") and exits 1.
-// Expected: exit 0, no XDMF (or an empty one). DISABLED until sim/run.cpp skips the sidecar.
-TEST_F(BadInput, DISABLED_RunWithoutSnapshotsSucceeds) {
+// Expected: exit 0, no XDMF (or an empty one). Fixed: the sidecar is skipped.
+TEST_F(BadInput, RunWithoutSnapshotsSucceeds) {
   const std::string p = write("scene.toml", replace_line(kValid, "snapshot_every", ""));
   const CliResult r = run_cli({"run", p, "--out", path("out")});
   EXPECT_EQ(r.status, 0) << r.output;
@@ -538,9 +538,9 @@ TEST_F(BadInput, ErrorInBaseFileNamesTheBaseFile) {
 }
 
 // Found by this suite: a count beyond 2^32 - 1 is cast to uint32 and silently wraps (2^32 + 1
-// becomes 1 particle). Expected: an error naming particles.generate.count. DISABLED until
-// sim/scene.cpp bounds it (fix proposed to the lead).
-TEST_F(BadInput, DISABLED_GenerateCountOverflow) {
+// becomes 1 particle). Expected: an error naming particles.generate.count (fixed: bounded
+// at 1e8 in sim/scene.cpp).
+TEST_F(BadInput, GenerateCountOverflow) {
   const std::string text =
       replace_line(kValid, "[[particles.list]]",
                    "[particles.generate]\ncount = 4294967297\nradius_min = 0.03\n"
@@ -552,8 +552,8 @@ TEST_F(BadInput, DISABLED_GenerateCountOverflow) {
   expect_all(load_error(t), {"particles.generate.count = 4294967297", "expected"});
 }
 
-// Same for run.threads, cast to int: 2^32 + 1 becomes 1 thread. DISABLED for the same reason.
-TEST_F(BadInput, DISABLED_ThreadsOverflow) {
+// Same for run.threads, cast to int: 2^32 + 1 becomes 1 thread. Fixed the same way.
+TEST_F(BadInput, ThreadsOverflow) {
   const std::string text = replace_line(kValid, "dt = ", "dt = 1.843e-5\nthreads = 4294967297");
   expect_all(load_error(text), {"run.threads = 4294967297", "expected"});
 }

@@ -91,8 +91,8 @@ TEST(Runaway, TinyStiffnessStopsAtTheOverlapGuard) {
 
 // Found by this suite: the step number in the message is the number of committed steps, one less
 // than the step being taken — "step k (t = (k + 1) dt)" — while run.cpp numbers the state at
-// t = n dt as step n. Expected "step k + 1". DISABLED until sim/simulation.hpp fixes it.
-TEST(Runaway, DISABLED_StepNumberMatchesTime) {
+// t = n dt as step n. Expected "step k + 1". Fixed: the message numbers the step being evaluated.
+TEST(Runaway, StepNumberMatchesTime) {
   const Stop s = sink_with_tiny_stiffness(0.5);
   ASSERT_GE(s.step, 0);
   expect_all(s.message, {"runaway at step " + std::to_string(s.step + 1) +
