@@ -9,8 +9,10 @@ function(vdem_test)
   add_executable(${T_NAME} ${T_SOURCES})
   target_link_libraries(${T_NAME} PRIVATE vdem::vdem vdem_options GTest::gtest GTest::gtest_main
                         rapidcheck rapidcheck_gtest ${T_LIBS})
-  # A list inside PROPERTIES must keep its semicolons escaped, or only the first label survives.
-  string(REPLACE ";" "\\;" _labels "${T_LABELS}")
+  # PRE_TEST discovery re-splits a label list and keeps only its first entry, so several labels
+  # are joined into one ("unit,property"): ctest -L/-LE match labels as regular expressions, so
+  # -L property and -L unit both select it.
+  string(REPLACE ";" "," _labels "${T_LABELS}")
   gtest_discover_tests(${T_NAME} DISCOVERY_MODE PRE_TEST
                        PROPERTIES LABELS "${_labels}"
                        WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
