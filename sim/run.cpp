@@ -485,8 +485,9 @@ std::string deposition_key(const Scene& s) {
   os.precision(17);
   const auto law = [&](const ContactLaw& l) {
     os << l.k_normal << ' ' << l.unload_ratio << ' ' << l.k_tangential << ' ' << l.friction << ' '
-       << l.k_rolling << ' ' << l.rolling_friction << ' ' << l.rolling_lever_scale << ' '
-       << l.rolling_lever_fixed << ';';
+       << l.k_rolling << ';';
+    if (l.k_rolling > 0)  // without rolling resistance its cap and lever change nothing
+      os << l.rolling_friction << ' ' << l.rolling_lever_scale << ' ' << l.rolling_lever_fixed << ';';
   };
   os << "packing-v2;";  // v2: packings carry their contact history
   if (s.generate) {
