@@ -487,7 +487,8 @@ std::string deposition_key(const Scene& s) {
     os << l.k_normal << ' ' << l.unload_ratio << ' ' << l.k_tangential << ' ' << l.friction << ' '
        << l.k_rolling << ';';
     if (l.k_rolling > 0)  // without rolling resistance its cap and lever change nothing
-      os << l.rolling_friction << ' ' << l.rolling_lever_scale << ' ' << l.rolling_lever_fixed << ';';
+      os << l.rolling_friction << ' ' << l.rolling_lever_scale << ' ' << l.rolling_lever_fixed
+         << ';';
   };
   os << "packing-v2;";  // v2: packings carry their contact history
   if (s.generate) {

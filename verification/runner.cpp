@@ -103,8 +103,8 @@ std::string format_json(const std::vector<Row>& rows) {
     const Row& r = rows[k];
     os << "  {\"case\": \"" << json_escape(r.case_name) << "\", \"quantity\": \""
        << json_escape(r.quantity) << "\", \"analytic\": " << r.analytic
-       << ", \"computed\": " << r.computed << ", \"error\": " << r.error
-       << ", \"error_kind\": \"" << (r.kind == ErrorKind::relative ? "relative" : "absolute")
+       << ", \"computed\": " << r.computed << ", \"error\": " << r.error << ", \"error_kind\": \""
+       << (r.kind == ErrorKind::relative ? "relative" : "absolute")
        << "\", \"tolerance\": " << r.tolerance << ", \"pass\": " << (r.pass() ? "true" : "false")
        << ", \"reason\": \"" << json_escape(r.reason) << "\"}" << (k + 1 < rows.size() ? "," : "")
        << "\n";
