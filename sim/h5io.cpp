@@ -744,19 +744,18 @@ std::vector<std::string> Reader::children(const std::string& g) const {
   return names;
 }
 
-double Reader::attribute_double(const std::string& o, const std::string& name) const {
-  auto v = impl_->attr_values<double>(o, name, H5T_NATIVE_DOUBLE, false);
+template <class T>
+static T only_value(const std::vector<T>& v, const std::string& where, const std::string& name) {
   if (v.size() != 1)
-    throw Error(impl_->where(o) + " attribute " + quote(name) + " has " + std::to_string(v.size()) +
+    throw Error(where + " attribute " + quote(name) + " has " + std::to_string(v.size()) +
                 " values (expected one)");
   return v[0];
 }
+double Reader::attribute_double(const std::string& o, const std::string& name) const {
+  return only_value(attribute_doubles(o, name), impl_->where(o), name);
+}
 std::int64_t Reader::attribute_int(const std::string& o, const std::string& name) const {
-  auto v = impl_->attr_values<std::int64_t>(o, name, H5T_NATIVE_INT64, true);
-  if (v.size() != 1)
-    throw Error(impl_->where(o) + " attribute " + quote(name) + " has " + std::to_string(v.size()) +
-                " values (expected one)");
-  return v[0];
+  return only_value(attribute_ints(o, name), impl_->where(o), name);
 }
 std::vector<double> Reader::attribute_doubles(const std::string& o, const std::string& n) const {
   return impl_->attr_values<double>(o, n, H5T_NATIVE_DOUBLE, false);

@@ -38,24 +38,16 @@ int verify(const std::string& filter, const std::string& csv, const std::string&
   return 0;
 }
 
-void print_progress(const std::string& label, double t, double indentation, std::size_t step,
-                    std::size_t total, double sps) {
-  const double left = sps > 0 ? double(total - step) / sps : 0;
-  std::fprintf(stderr, "[%s] t = %.4f s, %s %.4f, step %zu/%zu, %.0f steps/s, %.0f s left\n",
-               label.c_str(), t, label == "deposition" ? "max speed" : "indentation", indentation,
-               step, total, sps, left);
-}
-
 void machine_progress(const std::string& label, double t, double indentation, std::size_t step,
                       std::size_t total, double sps) {
-  if (label == "deposition") return print_progress(label, t, indentation, step, total, sps);
+  if (label == "deposition") return vdem::print_progress(label, t, indentation, step, total, sps);
   std::fprintf(stderr, "PROGRESS %.6g %.6g %zu %zu %.6g\n", t, indentation, step, total, sps);
 }
 
 int run(const std::string& scene_path, vdem::RunOptions o, bool machine) {
   vdem::install_stop_handlers();
   const vdem::Scene scene = vdem::load_scene(scene_path);
-  o.progress = machine ? machine_progress : print_progress;
+  o.progress = machine ? machine_progress : vdem::print_progress;
   const auto r = vdem::run_scene(scene, o);
   std::printf(
       "%s: %zu particles, %zu steps in %.2f s (%.0f steps/s, %.1f ns per particle-step); "

@@ -277,6 +277,7 @@ std::string deposit_with(const Scene& s, const RunOptions& o, Particles p,
 
 struct Observer {
   h5::File& file;
+  std::size_t snapshots = 0;
   void series(std::int64_t step, double t, double load, double indentation, const EnergyLedger& e) {
     file.append("/observables/load", step, t, load, "lbf");
     file.append("/observables/indentation", step, t, indentation, "in");
@@ -303,6 +304,7 @@ struct Observer {
       vel[2 * k] = p.vx[k], vel[2 * k + 1] = p.vy[k];
       id[k] = p.id[k];
     }
+    ++snapshots;
     file.append("/particles/disks/position", step, t, pos, {n, 2}, "in");
     file.append("/particles/disks/velocity", step, t, vel, {n, 2}, "in/s");
     file.append("/particles/disks/omega", step, t, p.omega, {n}, "rad/s");
@@ -456,7 +458,7 @@ RunSummary run_with(const Scene& s, const RunOptions& o, Particles p, const std:
   file.attribute("/", "energy_residual", sum.energy_residual);
   file.attribute("/", "energy_scale", sum.energy_scale);
   sum.results = file.finish();
-  if (h5::Reader::open(sum.results).exists("/particles/disks/position/value"))  // snapshots to show
+  if (obs.snapshots > 0)  // the sidecar shows snapshots; a run without them has none to show
     h5::write_xdmf(sum.results, (fs::path(sum.results).replace_extension(".xdmf")).string());
   return sum;
 }
@@ -622,6 +624,9 @@ std::string format_stability(const StabilityReport& r, double dt, double safety)
 }
 
 RunSummary run_scene(const Scene& s, const RunOptions& o) {
+  if (s.checkpoint_every > 0)  // accepted by the reader for forward compatibility, not yet run
+    throw Error(s.file + ": run.checkpoint_every = " + std::to_string(s.checkpoint_every) +
+                " is not supported yet: expected 0 (checkpoints are an open item of issue 8)");
   std::string packing;
   Particles p = scene_particles(s, o, &packing);
   const StabilityReport st = stability_report(s, p);
@@ -641,6 +646,14 @@ RunSummary run_scene(const Scene& s, const RunOptions& o) {
       s, s.particle_particle, s.particle_wall, s.particle_punch, [&](auto pm, auto wm, auto st2) {
         return run_with<decltype(pm), decltype(wm), decltype(st2)>(s, o, std::move(p), packing);
       });
+}
+
+void print_progress(const std::string& label, double t, double indentation, std::size_t step,
+                    std::size_t total, double sps) {
+  const double left = sps > 0 ? double(total - step) / sps : 0;
+  std::fprintf(stderr, "[%s] t = %.4f s, %s %.4f, step %zu/%zu, %.0f steps/s, %.0f s left\n",
+               label.c_str(), t, label == "deposition" ? "max speed" : "indentation", indentation,
+               step, total, sps, left);
 }
 
 void install_stop_handlers() {

@@ -56,6 +56,11 @@ std::string deposit(const Scene& s, const RunOptions& o, const std::string& pack
 
 RunSummary run_scene(const Scene& s, const RunOptions& o);
 
+// A RunOptions::progress that prints one line to stderr: label, time, indentation (or, for the
+// deposition, the largest disk speed), steps, steps per second and time left.
+void print_progress(const std::string& label, double t, double indentation, std::size_t step,
+                    std::size_t total, double sps);
+
 // The contact history saved with a packing (empty for a packing without one or an empty path).
 [[nodiscard]] std::vector<ContactHistoryRecord> packing_history(const std::string& path);
 

@@ -591,6 +591,25 @@ class Simulation {
     pending_.damping = removed * c_.dt;
   }
 
+  // Visit every contact touching at the current positions, each with its slot in its list and
+  // its kinematics: pairs, then walls, then the punch. For observation only, never the hot loop.
+  template <class OnPair, class OnWall, class OnPunch>
+  void visit_touching(OnPair&& on_pair, OnWall&& on_wall, OnPunch&& on_punch) const {
+    const auto pairs = nb_.pairs();
+    for (std::size_t k = 0; k < pairs.size(); ++k)
+      if (const auto g = disk_disk(disk(pairs[k].i), disk(pairs[k].j)); g.in_contact())
+        on_pair(k, g.k);
+    for (std::size_t c = 0; c < wall_cand_.size(); ++c)
+      if (const auto g = disk_half_plane(disk(wall_cand_[c].particle), walls_[wall_cand_[c].wall]);
+          g.in_contact())
+        on_wall(c, g.k);
+    if (!punch_) return;
+    const auto v = punch_->vertices(eval_time_);
+    for (std::size_t c = 0; c < punch_cand_.size(); ++c)
+      if (const auto g = disk_convex_polygon(disk(punch_cand_[c]), v, {}); g.in_contact())
+        on_punch(c, g.k);
+  }
+
   [[nodiscard]] StoredEnergy stored_energy() const {
     StoredEnergy e;
     auto add = [&e](const StoredEnergy& s) {
@@ -598,25 +617,16 @@ class Simulation {
       e.tangential += s.tangential;
       e.rolling += s.rolling;
     };
-    const auto pairs = nb_.pairs();
-    for (std::size_t k = 0; k < pairs.size() && k < pair_history_.size(); ++k) {
-      const auto g = disk_disk(disk(pairs[k].i), disk(pairs[k].j));
-      if (g.in_contact())
-        add(PairModel::stored_energy(c_.pair, pair_history_[k], g.k.overlap, g.k.r_eff));
-    }
-    for (std::size_t c = 0; c < wall_cand_.size() && c < wall_history_.size(); ++c) {
-      const auto g = disk_half_plane(disk(wall_cand_[c].particle), walls_[wall_cand_[c].wall]);
-      if (g.in_contact())
-        add(WallModel::stored_energy(c_.wall, wall_history_[c], g.k.overlap, g.k.r_eff));
-    }
-    if (punch_) {
-      const auto v = punch_->vertices(eval_time_);
-      for (std::size_t c = 0; c < punch_cand_.size() && c < punch_history_.size(); ++c) {
-        const auto g = disk_convex_polygon(disk(punch_cand_[c]), v, {});
-        if (g.in_contact())
-          add(WallModel::stored_energy(c_.punch, punch_history_[c], g.k.overlap, g.k.r_eff));
-      }
-    }
+    visit_touching(
+        [&](std::size_t k, const ContactKinematics& g) {
+          add(PairModel::stored_energy(c_.pair, pair_history_[k], g.overlap, g.r_eff));
+        },
+        [&](std::size_t c, const ContactKinematics& g) {
+          add(WallModel::stored_energy(c_.wall, wall_history_[c], g.overlap, g.r_eff));
+        },
+        [&](std::size_t c, const ContactKinematics& g) {
+          add(WallModel::stored_energy(c_.punch, punch_history_[c], g.overlap, g.r_eff));
+        });
     return e;
   }
 
@@ -661,28 +671,20 @@ template <class PairModel, class WallModel>
 auto Simulation<PairModel, WallModel>::contact_records() const -> std::vector<ContactRecord> {
   std::vector<ContactRecord> out;
   const auto pairs = nb_.pairs();
-  for (std::size_t k = 0; k < pairs.size(); ++k) {
-    const auto g = disk_disk(disk(pairs[k].i), disk(pairs[k].j));
-    if (!g.in_contact()) continue;
-    const Vec2 f{pair_load_[4 * k], pair_load_[4 * k + 1]};
-    out.push_back({pairs[k].i, pairs[k].j, f.dot(g.k.n), f.dot(g.k.t)});
-  }
-  for (std::size_t c = 0; c < wall_cand_.size(); ++c) {
-    const auto g = disk_half_plane(disk(wall_cand_[c].particle), walls_[wall_cand_[c].wall]);
-    if (!g.in_contact()) continue;
-    const Vec2 f{wall_load_[c].fx, wall_load_[c].fy};
-    out.push_back({wall_cand_[c].particle, -1 - std::int64_t(wall_cand_[c].wall), f.dot(g.k.n),
-                   f.dot(g.k.t)});
-  }
-  if (punch_) {
-    const auto v = punch_->vertices(eval_time_);
-    for (std::size_t c = 0; c < punch_cand_.size(); ++c) {
-      const auto g = disk_convex_polygon(disk(punch_cand_[c]), v, {});
-      if (!g.in_contact()) continue;
-      const Vec2 f{punch_load_[c].fx, punch_load_[c].fy};
-      out.push_back({punch_cand_[c], punch_tag, f.dot(g.k.n), f.dot(g.k.t)});
-    }
-  }
+  auto record = [&out](std::int64_t i, std::int64_t j, const Vec2& f, const ContactKinematics& g) {
+    out.push_back({i, j, f.dot(g.n), f.dot(g.t)});
+  };
+  visit_touching(
+      [&](std::size_t k, const ContactKinematics& g) {
+        record(pairs[k].i, pairs[k].j, {pair_load_[4 * k], pair_load_[4 * k + 1]}, g);
+      },
+      [&](std::size_t c, const ContactKinematics& g) {
+        record(wall_cand_[c].particle, -1 - std::int64_t(wall_cand_[c].wall),
+               {wall_load_[c].fx, wall_load_[c].fy}, g);
+      },
+      [&](std::size_t c, const ContactKinematics& g) {
+        record(punch_cand_[c], punch_tag, {punch_load_[c].fx, punch_load_[c].fy}, g);
+      });
   return out;
 }
 

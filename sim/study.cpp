@@ -149,11 +149,7 @@ int run_study(const StudyOptions& o) {
   std::map<std::string, std::string> packing_of;
   RunOptions ro;
   ro.output_folder = folder;
-  ro.progress = [](const std::string& label, double t, double x, std::size_t step,
-                   std::size_t total, double sps) {
-    std::fprintf(stderr, "[%s] t = %.3f s, max speed %.4g in/s, step %zu (max %zu), %.0f steps/s\n",
-                 label.c_str(), t, x, step, total, sps);
-  };
+  ro.progress = print_progress;
   std::vector<Child> cs(scenes.size());
   for (std::size_t k = 0; k < scenes.size(); ++k) {
     const Scene& s = scenes[k];
