@@ -293,9 +293,27 @@ struct Observer {
     file.append("/observables/work_walls", step, t, e.work_walls, "lbf*in");
     file.append("/observables/residual", step, t, e.balance_residual(), "lbf*in");
   }
+  std::int64_t last_snapshot = -1;
   template <class Sim>
   void snapshot(const Sim& sim, std::int64_t step, double t, double indentation, bool contacts) {
+    kinematics(sim.particles(), step, t, indentation);
     const Particles& p = sim.particles();
+    if (contacts) {
+      const auto rec = sim.contact_records();
+      std::vector<std::int64_t> ci, cj;
+      std::vector<double> fn, ft;
+      for (const auto& r : rec) {
+        ci.push_back(std::int64_t(p.id[std::size_t(r.i)]));
+        cj.push_back(r.j >= 0 ? std::int64_t(p.id[std::size_t(r.j)]) : r.j);
+        fn.push_back(r.normal_force);
+        ft.push_back(r.tangential_force);
+      }
+      file.contacts(step, t, indentation, ci, cj, fn, ft);
+    }
+    file.flush();
+  }
+  // Positions, velocities, spins and rotations of one frame (no contacts).
+  void kinematics(const Particles& p, std::int64_t step, double t, double indentation) {
     const std::size_t n = p.size();
     std::vector<double> pos(2 * n), vel(2 * n);
     std::vector<std::int64_t> id(n);
@@ -311,19 +329,7 @@ struct Observer {
     file.append("/particles/disks/rotation", step, t, p.angle, {n}, "rad");
     file.append("/particles/disks/id", step, t, id, {n}, "1");
     file.append("/particles/disks/indentation", step, t, indentation, "in");
-    if (contacts) {
-      const auto rec = sim.contact_records();
-      std::vector<std::int64_t> ci, cj;
-      std::vector<double> fn, ft;
-      for (const auto& r : rec) {
-        ci.push_back(std::int64_t(p.id[std::size_t(r.i)]));
-        cj.push_back(r.j >= 0 ? std::int64_t(p.id[std::size_t(r.j)]) : r.j);
-        fn.push_back(r.normal_force);
-        ft.push_back(r.tangential_force);
-      }
-      file.contacts(step, t, indentation, ci, cj, fn, ft);
-    }
-    file.flush();
+    last_snapshot = step;
   }
 };
 
@@ -402,8 +408,17 @@ RunSummary run_with(const Scene& s, const RunOptions& o, Particles p, const std:
   const auto start = Clock::now();
   auto last = start;
   std::size_t step = 0;
+  // The state after the last completed step, written if the next one runs away. Copying the six
+  // kinematic arrays is a few memcpy per step beside the contact loop.
+  Particles good;
+  good.id = sim.particles().id;
+  auto keep_good = [&good](const Particles& p) {
+    good.x = p.x, good.y = p.y, good.angle = p.angle;
+    good.vx = p.vx, good.vy = p.vy, good.omega = p.omega;
+  };
   try {
     while (step < total) {
+      keep_good(sim.particles());
       stepper.step(sim, double(step) * dt, dt);
       ++step;
       const double t = double(step) * dt;
@@ -434,7 +449,10 @@ RunSummary run_with(const Scene& s, const RunOptions& o, Particles p, const std:
     }
   } catch (const Error& e) {
     if (file.is_open()) {
-      // The last good state is the previous step: what was recorded stays, marked as failed.
+      // Everything recorded stays, with the last good state (after `step` completed steps) as
+      // the final frame, and the file is marked as failed.
+      if (std::int64_t(step) > obs.last_snapshot && !stop_signal.load())
+        obs.kinematics(good, std::int64_t(step), double(step) * dt, indentation(double(step) * dt));
       (void)file.interrupt(e.what());
     }
     throw;

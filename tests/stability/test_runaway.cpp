@@ -236,10 +236,8 @@ TEST_F(RunawayRun, KeepsWhatWasRecorded) {
 }
 
 // Issue 8 asks that "the last good state is written" on a runaway: the snapshot of the step
-// before the failure. run.cpp's catch only calls file.interrupt(), so the last snapshot is the
-// last periodic one (here up to 1 ms earlier, in a production run up to snapshot_every).
-// DISABLED until sim/run.cpp writes it (fix proposed to the lead).
-TEST_F(RunawayRun, DISABLED_LastGoodStateIsWritten) {
+// before the failure (run.cpp keeps a copy of the kinematics before each step).
+TEST_F(RunawayRun, LastGoodStateIsWritten) {
   RunOptions o;
   o.output_folder = (dir_ / "out").string();
   o.threads = 1;
