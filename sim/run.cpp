@@ -503,10 +503,13 @@ std::vector<ContactHistoryRecord> packing_history(const std::string& path) {
 std::string deposition_key(const Scene& s) {
   std::ostringstream os;
   os.precision(17);
-  const auto law = [&](const ContactLaw& l) {
+  // Only what the deposition's models read: a law without rolling resistance (K^m = 0, or a wall
+  // law when rolling at walls is off) ignores its rolling parameters.
+  const auto law = [&](const ContactLaw& l, bool rolling) {
+    const double k_rolling = rolling ? l.k_rolling : 0.0;
     os << l.k_normal << ' ' << l.unload_ratio << ' ' << l.k_tangential << ' ' << l.friction << ' '
-       << l.k_rolling << ';';
-    if (l.k_rolling > 0)  // without rolling resistance its cap and lever change nothing
+       << k_rolling << ';';
+    if (k_rolling > 0)
       os << l.rolling_friction << ' ' << l.rolling_lever_scale << ' ' << l.rolling_lever_fixed
          << ';';
   };
@@ -524,8 +527,8 @@ std::string deposition_key(const Scene& s) {
   const auto& d = s.deposition;
   os << d.local_damping << ' ' << d.dt << ' ' << (d.dt > 0 ? d.dt : s.dt) << ' ' << d.max_time
      << ' ' << d.speed_tolerance << ' ' << d.check_every << ';';
-  law(d.particle_particle.value_or(s.particle_particle));
-  law(d.particle_wall.value_or(s.particle_wall));
+  law(d.particle_particle.value_or(s.particle_particle), true);
+  law(d.particle_wall.value_or(s.particle_wall), s.rolling_at_walls);
   char buf[17];
   std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(fnv1a(os.str())));
   return buf;

@@ -2,3 +2,4 @@ vdem_test(NAME test_scene_punch SOURCES test_scene_punch.cpp LABELS regression L
 target_compile_definitions(test_scene_punch PRIVATE
   VDEM_TEST_SCENE="${CMAKE_CURRENT_SOURCE_DIR}/tiny_punch.toml"
   VDEM_TEST_REFERENCE="${CMAKE_CURRENT_SOURCE_DIR}/tiny_punch_reference.csv")
+vdem_test(NAME test_paper_scenes SOURCES test_paper_scenes.cpp LABELS unit LIBS vdem_sim)
