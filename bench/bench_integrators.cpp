@@ -18,6 +18,9 @@
 #include "integrators/symplectic_euler.hpp"
 #include "integrators/velocity_verlet.hpp"
 #include "work_precision.hpp"
+#ifdef VDEM_SOURCE_DIR  // the simulation layer is built
+#include "work_precision_punch.hpp"
+#endif
 
 namespace {
 
@@ -104,7 +107,9 @@ void register_all_steppers() {
 int main(int argc, char** argv) {
   register_all_steppers<vdem::bench::CollisionProblem<10>>();
   register_all_steppers<vdem::bench::CollisionProblem<1>>();
-  // register_all_steppers<PunchAssemblyProblem>();  // needs the simulation layer, see the header
+#ifdef VDEM_SOURCE_DIR
+  register_all_steppers<vdem::bench::PunchAssemblyProblem>();
+#endif
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();
