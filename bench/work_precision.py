@@ -75,13 +75,20 @@ def write_csv(rows, path):
             w.writerow({k: (f"{r[k]:.6g}" if isinstance(r.get(k), float) else r.get(k, "")) for k in keys})
 
 
+def metrics_of(rows, problem):
+    """The error metrics a problem reports (each problem has its own)."""
+    return sorted({k for r in rows if r["problem"] == problem for k in r if k.startswith("err_")})
+
+
 def plot(rows, path):
     problems = sorted({r["problem"] for r in rows})
-    metrics = sorted({k for r in rows for k in r if k.startswith("err_")})
-    fig, axes = plt.subplots(len(problems), len(metrics), figsize=(5.5 * len(metrics), 4.2 * len(problems)),
+    ncols = max(len(metrics_of(rows, p)) for p in problems)
+    fig, axes = plt.subplots(len(problems), ncols, figsize=(5.5 * ncols, 4.2 * len(problems)),
                              squeeze=False)
     for i, p in enumerate(problems):
-        for j, m in enumerate(metrics):
+        for j in range(len(metrics_of(rows, p)), ncols):
+            axes[i][j].axis("off")
+        for j, m in enumerate(metrics_of(rows, p)):
             ax = axes[i][j]
             for integ, (color, marker) in STYLE.items():
                 pts = sorted((r["seconds_per_run"], r[m]) for r in rows
@@ -90,8 +97,9 @@ def plot(rows, path):
                     ax.loglog([a for a, _ in pts], [b for _, b in pts], marker=marker, color=color,
                               label=integ, lw=1, ms=4)
             ax.set_title(f"{p}: {m[4:]} error")
-            ax.set_xlabel("CPU time per collision [s]")
-            ax.set_ylabel("relative error (mean of 20 phases)")
+            ax.set_xlabel("CPU time per run [s]")
+            ax.set_ylabel("relative error" + (" (mean of 20 phases)" if p.startswith("collision") else
+                                              " vs dt/16 reference"))
             ax.grid(True, which="both", alpha=0.3)
             ax.legend(fontsize=8)
     fig.tight_layout()
@@ -101,7 +109,7 @@ def plot(rows, path):
 def recommend(rows, targets=(1e-2, 1e-3, 1e-4, 1e-6)):
     lines = []
     for p in sorted({r["problem"] for r in rows}):
-        metrics = sorted({k for r in rows for k in r if k.startswith("err_")})
+        metrics = metrics_of(rows, p)
         for t in targets:
             ok = [r for r in rows if r["problem"] == p and all(r.get(m, 1) <= t for m in metrics)]
             if not ok:
