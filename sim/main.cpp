@@ -86,6 +86,8 @@ int main(int argc, char** argv) {
   cmd_run->add_option("--packing", ro.packing,
                       "Start from this settled packing (HDF5) instead of the scene's particles");
   cmd_run->add_flag("--overwrite", ro.overwrite, "Replace finished results of the same name");
+  cmd_run->add_flag("--resume", ro.resume,
+                    "Continue an interrupted run from its last checkpoint (run.checkpoint_every)");
   bool machine = false;
   cmd_run
       ->add_flag("--machine-progress", machine, "Progress as PROGRESS lines (used by 'vdem study')")

@@ -12,6 +12,7 @@
 #include <variant>
 
 #include "build.hpp"
+#include "checkpoint.hpp"
 #include "error.hpp"
 #include "h5io.hpp"
 #include "integrators/gear.hpp"
@@ -341,13 +342,55 @@ RunSummary run_with(const Scene& s, const RunOptions& o, Particles p, const std:
   fs::create_directories(folder, ec);
   if (ec) throw Error("output folder '" + folder + "' cannot be created: " + ec.message());
   const std::string path = (fs::path(folder) / (s.name + ".h5")).string();
-  h5::File file = h5::File::create(path, o.overwrite || s.output.overwrite);
+  const std::string ckpt_path = (fs::path(folder) / (s.name + ".checkpoint.h5")).string();
+  const bool checkpoints = s.checkpoint_every > 0;
+  if ((checkpoints || o.resume) && s.integrator == IntegratorKind::gear)
+    throw Error(s.file +
+                ": checkpoints need a stepper without private state: run.integrator = "
+                "\"gear\" keeps higher derivatives; expected \"velocity_verlet\" or "
+                "\"symplectic_euler\"");
+  // Resume: the checkpoint, and what the interrupted file recorded up to it, read before the
+  // new file replaces the old ".part".
+  std::optional<Checkpoint> ck;
+  Recorded recorded;
+  if (o.resume) {
+    if (!fs::exists(ckpt_path))
+      throw Error("cannot resume '" + s.name + "': no checkpoint " + ckpt_path +
+                  " (expected a run with run.checkpoint_every > 0 that was interrupted)");
+    ck = read_checkpoint(ckpt_path);
+    if (ck->scene_text != s.text)
+      throw Error("cannot resume '" + s.name + "' from " + ckpt_path +
+                  ": it was written for a different scene (expected the same resolved scene)");
+    if (ck->id.size() != p.size())
+      throw Error("cannot resume '" + s.name + "': " + ckpt_path + " has " +
+                  std::to_string(ck->id.size()) + " particles, the scene " +
+                  std::to_string(p.size()));
+    const std::string part = path + ".part";
+    if (!fs::exists(part))
+      throw Error("cannot resume '" + s.name + "': the interrupted results " + part +
+                  " are missing (expected them beside the checkpoint)");
+    recorded = read_recorded(part, ck->step);
+  }
+  h5::File file = h5::File::create(path, o.resume || o.overwrite || s.output.overwrite);
 
   const double rmean = mean_radius(p);
   auto cfg =
       make_config<PM, WM>(s, s.particle_particle, s.particle_wall, s.particle_punch, s.dt, rmean);
-  const std::optional<PunchBody> punch = place_punch(s, p);
-  std::fill(p.angle.begin(), p.angle.end(), 0.0);  // rotation is counted from the start of the run
+  std::optional<PunchBody> punch = place_punch(s, p);
+  if (ck) {
+    if (punch) punch->bottom0 = ck->punch_bottom0;  // where it started, not where the bed is now
+    for (std::size_t k = 0; k < p.size(); ++k) {
+      if (std::int64_t(p.id[k]) != ck->id[k])
+        throw Error("cannot resume '" + s.name + "': particle " + std::to_string(k) + " has id " +
+                    std::to_string(p.id[k]) + " in the scene but " + std::to_string(ck->id[k]) +
+                    " in " + ckpt_path);
+      p.x[k] = ck->x[k], p.y[k] = ck->y[k], p.angle[k] = ck->angle[k];
+      p.vx[k] = ck->vx[k], p.vy[k] = ck->vy[k], p.omega[k] = ck->omega[k];
+      p.fx[k] = ck->fx[k], p.fy[k] = ck->fy[k], p.torque[k] = ck->torque[k];
+    }
+  } else {
+    std::fill(p.angle.begin(), p.angle.end(), 0.0);  // rotation is counted from the run's start
+  }
   const std::size_t n = p.size();
 
   // Parameters and geometry, before the first step: an interrupted file still says what it was.
@@ -381,16 +424,23 @@ RunSummary run_with(const Scene& s, const RunOptions& o, Particles p, const std:
   }
   file.geometry(geo);
   file.write("/particles/disks/radius", p.radius, {n}, "in");
+  write_recorded(file, recorded);
 
   Simulation<PM, WM> sim(std::move(p), make_walls(s), punch, cfg);
   Stepper stepper;
-  stepper.initialize(sim, 0.0);  // builds the contact lists
-  if (!history.empty()) {
-    sim.import_history(history);
-    stepper.initialize(sim, 0.0);  // forces from the restored history
+  if (ck) {
+    // The saved forces feed the first half-kick; lists and history come at the first evaluation.
+    sim.restore(ck->history, ck->ledger, std::size_t(ck->step));
+  } else {
+    stepper.initialize(sim, 0.0);  // builds the contact lists
+    if (!history.empty()) {
+      sim.import_history(history);
+      stepper.initialize(sim, 0.0);  // forces from the restored history
+    }
+    sim.reset_ledger();
   }
-  sim.reset_ledger();
   Observer obs{file};
+  if (ck) obs.snapshots = std::size_t(ck->snapshots), obs.last_snapshot = ck->last_snapshot;
   const double dt = s.dt;
   const auto total = std::size_t(std::llround(s.duration / dt));
   const auto observe =
@@ -401,13 +451,17 @@ RunSummary run_with(const Scene& s, const RunOptions& o, Particles p, const std:
           : std::size_t(0);
   std::vector<double> targets = s.output.snapshot_indentations;
   std::sort(targets.begin(), targets.end());
-  std::size_t next_target = 0;
+  std::size_t next_target = ck ? std::size_t(ck->next_target) : 0;
   auto indentation = [&](double t) { return punch ? -punch->offset(t).y() : 0.0; };
-  obs.series(0, 0, sim.punch_load(), 0, sim.ledger());
-  double max_load = 0;
+  if (!ck) obs.series(0, 0, sim.punch_load(), 0, sim.ledger());
+  double max_load = ck ? ck->max_load : 0.0;
   const auto start = Clock::now();
   auto last = start;
-  std::size_t step = 0;
+  std::size_t step = ck ? std::size_t(ck->step) : 0;
+  const std::size_t first_step = step;
+  const auto every_checkpoint =
+      checkpoints ? std::max<std::size_t>(1, std::size_t(std::llround(s.checkpoint_every / dt)))
+                  : std::size_t(0);
   // The state after the last completed step, written if the next one runs away. Copying the six
   // kinematic arrays is a few memcpy per step beside the contact loop.
   Particles good;
@@ -432,9 +486,31 @@ RunSummary run_with(const Scene& s, const RunOptions& o, Particles p, const std:
         ++next_target;
       }
       if (snap) obs.snapshot(sim, std::int64_t(step), t, ind, s.output.contacts);
-      if (stop_signal.load()) {
-        const std::string why =
-            "signal " + std::to_string(stop_signal.load()) + " at step " + std::to_string(step);
+      if (every_checkpoint && step % every_checkpoint == 0 && step < total) {
+        Checkpoint c;
+        c.scene_text = s.text;
+        c.integrator = to_string(s.integrator);
+        c.step = std::int64_t(step);
+        c.punch_bottom0 = punch ? punch->bottom0 : 0.0;
+        c.next_target = std::int64_t(next_target);
+        c.last_snapshot = obs.last_snapshot;
+        c.snapshots = std::int64_t(obs.snapshots);
+        c.max_load = max_load;
+        c.ledger = sim.ledger();
+        const Particles& q = sim.particles();
+        c.x = q.x, c.y = q.y, c.angle = q.angle, c.vx = q.vx, c.vy = q.vy, c.omega = q.omega;
+        c.fx = q.fx, c.fy = q.fy, c.torque = q.torque;
+        c.id.assign(q.id.begin(), q.id.end());
+        c.history = sim.export_history();
+        file.flush();  // the results up to here are on disk before the checkpoint names them
+        write_checkpoint(ckpt_path, c);
+        sim.request_rebuild();
+      }
+      const bool test_stop = o.stop_after_step && step == o.stop_after_step;
+      if (stop_signal.load() || test_stop) {
+        const std::string why = (test_stop ? std::string("stop_after_step")
+                                           : "signal " + std::to_string(stop_signal.load())) +
+                                " at step " + std::to_string(step);
         obs.snapshot(sim, std::int64_t(step), t, ind, false);
         const std::string kept = file.interrupt(why);
         throw Error("run '" + s.name + "' interrupted (" + why +
@@ -444,7 +520,7 @@ RunSummary run_with(const Scene& s, const RunOptions& o, Particles p, const std:
       if (o.progress && now - last > std::chrono::seconds(1)) {
         last = now;
         const double el = std::chrono::duration<double>(now - start).count();
-        o.progress(s.name, t, ind, step, total, double(step) / el);
+        o.progress(s.name, t, ind, step, total, double(step - first_step) / el);
       }
     }
   } catch (const Error& e) {
@@ -462,7 +538,7 @@ RunSummary run_with(const Scene& s, const RunOptions& o, Particles p, const std:
   RunSummary sum;
   sum.steps = step;
   sum.wall_time_s = wall;
-  sum.steps_per_s = wall > 0 ? double(step) / wall : 0;
+  sum.steps_per_s = wall > 0 ? double(step - first_step) / wall : 0;
   sum.energy_residual = e.balance_residual();
   sum.energy_scale =
       std::abs(e.work_punch) + e.dissipated.total() + std::abs(e.kinetic) + e.stored.total();
@@ -476,7 +552,8 @@ RunSummary run_with(const Scene& s, const RunOptions& o, Particles p, const std:
   file.attribute("/", "energy_residual", sum.energy_residual);
   file.attribute("/", "energy_scale", sum.energy_scale);
   sum.results = file.finish();
-  if (obs.snapshots > 0)  // the sidecar shows snapshots; a run without them has none to show
+  fs::remove(ckpt_path, ec);  // finished: a later --resume must not start from a stale state
+  if (obs.snapshots > 0)      // the sidecar shows snapshots; a run without them has none to show
     h5::write_xdmf(sum.results, (fs::path(sum.results).replace_extension(".xdmf")).string());
   return sum;
 }
@@ -645,9 +722,6 @@ std::string format_stability(const StabilityReport& r, double dt, double safety)
 }
 
 RunSummary run_scene(const Scene& s, const RunOptions& o) {
-  if (s.checkpoint_every > 0)  // accepted by the reader for forward compatibility, not yet run
-    throw Error(s.file + ": run.checkpoint_every = " + std::to_string(s.checkpoint_every) +
-                " is not supported yet: expected 0 (checkpoints are an open item of issue 8)");
   std::string packing;
   Particles p = scene_particles(s, o, &packing);
   const StabilityReport st = stability_report(s, p);

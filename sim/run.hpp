@@ -19,6 +19,8 @@ struct RunOptions {
   bool overwrite = false;     // replace finished results
   bool allow_unstable_dt = false;
   std::string packing;  // use this packing file instead of the scene's particle source
+  bool resume = false;  // continue from <folder>/<name>.checkpoint.h5 and <name>.h5.part
+  std::size_t stop_after_step = 0;  // stop as if interrupted after this step (0 = never; tests)
   // Called about once a second: label, simulated time, indentation, steps done, steps total,
   // steps per second.
   std::function<void(const std::string&, double, double, std::size_t, std::size_t, double)>

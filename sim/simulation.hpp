@@ -16,6 +16,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <span>
 #include <sstream>
 #include <string>
@@ -121,7 +122,14 @@ class Simulation {
 
   void compute_forces(double t) {
     eval_time_ = t;
-    if (nb_.needs_rebuild(p_.x, p_.y, punch_travel_since_build(t))) rebuild(t);
+    if (rebuild_next_ || nb_.needs_rebuild(p_.x, p_.y, punch_travel_since_build(t))) {
+      rebuild(t);
+      rebuild_next_ = false;
+      if (!pending_import_.empty()) {
+        (void)import_history(pending_import_);
+        pending_import_.clear();
+      }
+    }
     pending_ = {};
     pair_loop();
     wall_loop();
@@ -173,8 +181,26 @@ class Simulation {
     e.stored = stored_energy();
     return e;
   }
+  // Rebuild the contact lists at the next evaluation (at a checkpoint, so that a run resumed
+  // from it, which must build them then, continues with the same lists).
+  void request_rebuild() noexcept { rebuild_next_ = true; }
+  // Resume: the history to place on the lists the next evaluation builds, and the cumulative
+  // ledger terms and step count of the checkpoint.
+  void restore(std::vector<ContactHistoryRecord> history, const EnergyLedger& cumulative,
+               std::size_t steps) {
+    pending_import_ = std::move(history);
+    rebuild_next_ = true;
+    ledger_.dissipated = cumulative.dissipated;
+    ledger_.damping = cumulative.damping;
+    ledger_.work_punch = cumulative.work_punch;
+    ledger_.work_walls = cumulative.work_walls;
+    ledger_.reference = cumulative.reference;
+    steps_ = steps;
+  }
+
   // Contact history by particle identity, for saving a settled bed and restoring it: b >= 0 is
-  // a particle id, b = -1 - w the wall w. Only contacts with a history are listed.
+  // a particle id, b = -1 - w the wall w, b = punch_record the punch. Only contacts with a
+  // history are listed.
   using HistoryRecord = ContactHistoryRecord;
   [[nodiscard]] std::vector<HistoryRecord> export_history() const {
     std::vector<HistoryRecord> out;
@@ -192,6 +218,8 @@ class Simulation {
     for (std::size_t c = 0; c < wall_cand_.size() && c < wall_history_.size(); ++c)
       record(p_.id[wall_cand_[c].particle], -1 - std::int64_t(wall_cand_[c].wall),
              wall_history_[c]);
+    for (std::size_t c = 0; c < punch_cand_.size() && c < punch_history_.size(); ++c)
+      record(p_.id[punch_cand_[c]], punch_record, punch_history_[c]);
     return out;
   }
   // Restore saved history onto the current candidate lists (call after the first compute_forces,
@@ -233,6 +261,12 @@ class Simulation {
           if constexpr (PairModel::has_rolling) h.rolling.moment = -h.rolling.moment;
         }
         ++placed;
+      } else if (r.b == punch_record) {
+        for (std::size_t c = 0; c < punch_cand_.size(); ++c)
+          if (punch_cand_[c] == std::uint32_t(a)) {
+            fill(punch_history_[c], r);
+            ++placed;
+          }
       } else {
         const auto w = std::uint32_t(-1 - r.b);
         for (std::size_t c = 0; c < wall_cand_.size(); ++c)
@@ -263,6 +297,10 @@ class Simulation {
   static constexpr std::size_t chunk = 1024;  // fixed reduction blocks: thread-count independent
   static constexpr std::int64_t punch_tag = -1000;
 
+ public:
+  static constexpr std::int64_t punch_record = -1000000;  // ContactHistoryRecord::b of the punch
+
+ private:
   struct Pending {
     Dissipation dissipated;
     double damping = 0;
@@ -662,6 +700,8 @@ class Simulation {
   StepStats stats_;
   Vec2 punch_force_ = Vec2::Zero();
   Vec2 wall_force_ = Vec2::Zero();
+  bool rebuild_next_ = false;
+  std::vector<ContactHistoryRecord> pending_import_;
   double build_time_ = 0;
   double eval_time_ = 0;
   std::size_t steps_ = 0;

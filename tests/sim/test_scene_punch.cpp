@@ -168,3 +168,60 @@ TEST(ScenePunch, RegressionAgainstStoredLoadCurve) {
 
 }  // namespace
 }  // namespace vdem
+
+namespace vdem {
+namespace {
+
+// Checkpoints every 0.01 s; a run stopped at step 1500 (after the checkpoint at step 1086) and
+// resumed must give results bitwise equal to the same scene run without a stop: every series,
+// every snapshot frame, every contact frame.
+TEST(ScenePunch, ResumeFromCheckpointEqualsUninterruptedBitwise) {
+  const Runs& r = runs();
+  Scene s = r.scene;
+  s.checkpoint_every = 0.01;
+  RunOptions o;
+  o.packing = r.packing;
+  o.threads = 1;
+  o.output_folder = (r.dir / "ck-full").string();
+  const RunSummary full = run_scene(s, o);
+  o.output_folder = (r.dir / "ck-stopped").string();
+  o.stop_after_step = 1500;
+  EXPECT_THROW((void)run_scene(s, o), Error);
+  ASSERT_TRUE(fs::exists(r.dir / "ck-stopped" / "tiny-punch.checkpoint.h5"));
+  o.stop_after_step = 0;
+  o.resume = true;
+  const RunSummary resumed = run_scene(s, o);
+  EXPECT_FALSE(fs::exists(r.dir / "ck-stopped" / "tiny-punch.checkpoint.h5"));  // removed when done
+  EXPECT_EQ(resumed.steps, full.steps);
+  EXPECT_EQ(resumed.energy_residual, full.energy_residual);
+
+  const auto a = h5::Reader::open(full.results), b = h5::Reader::open(resumed.results);
+  std::size_t compared = 0;
+  for (const auto& name : a.children("/observables")) {
+    const auto sa = a.read_series("/observables/" + name),
+               sb = b.read_series("/observables/" + name);
+    ASSERT_EQ(sa.step, sb.step) << name;
+    ASSERT_EQ(sa.value.data, sb.value.data) << name;
+    ++compared;
+  }
+  for (const char* f : {"position", "velocity", "omega", "rotation", "indentation"}) {
+    const std::string g = std::string("/particles/disks/") + f;
+    const auto sa = a.read_series(g), sb = b.read_series(g);
+    ASSERT_EQ(sa.step, sb.step) << f;
+    ASSERT_EQ(sa.value.data, sb.value.data) << f;
+    ++compared;
+  }
+  EXPECT_EQ(a.read_int("/particles/disks/id/value").data,
+            b.read_int("/particles/disks/id/value").data);
+  const auto ca = a.children("/contacts"), cb = b.children("/contacts");
+  ASSERT_EQ(ca, cb);
+  for (const auto& frame : ca)
+    for (const char* d : {"normal_force", "tangential_force"})
+      ASSERT_EQ(a.read("/contacts/" + frame + "/" + d).data,
+                b.read("/contacts/" + frame + "/" + d).data)
+          << frame << " " << d;
+  EXPECT_GE(compared, 16u);  // 11+ ledger and load series, 5 snapshot fields
+}
+
+}  // namespace
+}  // namespace vdem

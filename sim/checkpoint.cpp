@@ -1,0 +1,158 @@
+#include "checkpoint.hpp"
+
+#include <span>
+#include <string>
+
+#include "error.hpp"
+
+namespace vdem {
+namespace {
+
+const char* const kState[] = {"x", "y", "angle", "vx", "vy", "omega", "fx", "fy", "torque"};
+const char* const kUnit[] = {"in", "in", "rad", "in/s", "in/s", "rad/s", "lbf", "lbf", "lbf*in"};
+
+template <class C>  // Checkpoint or const Checkpoint
+auto* state_field(C& c, int k) {
+  decltype(&c.x) f[] = {&c.x, &c.y, &c.angle, &c.vx, &c.vy, &c.omega, &c.fx, &c.fy, &c.torque};
+  return f[k];
+}
+
+}  // namespace
+
+void write_checkpoint(const std::string& path, const Checkpoint& c) {
+  h5::File f = h5::File::create(path, true);
+  const std::size_t n = c.x.size();
+  for (int k = 0; k < 9; ++k)
+    f.write(std::string("/state/") + kState[k], *state_field(c, k), {n}, kUnit[k]);
+  f.write("/state/id", c.id, {n}, "1");
+  const std::size_t m = c.history.size();
+  std::vector<std::int64_t> a(m), b(m);
+  std::vector<double> d(m), ft(m), mr(m);
+  for (std::size_t k = 0; k < m; ++k) {
+    a[k] = c.history[k].a, b[k] = c.history[k].b;
+    d[k] = c.history[k].max_overlap, ft[k] = c.history[k].tangential, mr[k] = c.history[k].rolling;
+  }
+  f.write("/history/a", a, {m}, "1");
+  f.write("/history/b", b, {m}, "1");
+  f.write("/history/max_overlap", d, {m}, "in");
+  f.write("/history/tangential", ft, {m}, "lbf");
+  f.write("/history/rolling", mr, {m}, "lbf");
+  const std::string o = "/checkpoint";
+  f.attribute(o, "scene_text", c.scene_text);
+  f.attribute(o, "integrator", c.integrator);
+  f.attribute(o, "step", c.step);
+  f.attribute(o, "punch_bottom0", c.punch_bottom0);
+  f.attribute(o, "next_target", c.next_target);
+  f.attribute(o, "last_snapshot", c.last_snapshot);
+  f.attribute(o, "snapshots", c.snapshots);
+  f.attribute(o, "max_load", c.max_load);
+  const EnergyLedger& e = c.ledger;
+  f.attribute(o, "dissipated_normal", e.dissipated.normal);
+  f.attribute(o, "dissipated_sliding", e.dissipated.sliding);
+  f.attribute(o, "dissipated_rolling", e.dissipated.rolling);
+  f.attribute(o, "damping", e.damping);
+  f.attribute(o, "work_punch", e.work_punch);
+  f.attribute(o, "work_walls", e.work_walls);
+  f.attribute(o, "reference", e.reference);
+  (void)f.finish();
+}
+
+Checkpoint read_checkpoint(const std::string& path) {
+  const h5::Reader r = h5::Reader::open(path);
+  Checkpoint c;
+  for (int k = 0; k < 9; ++k) *state_field(c, k) = r.read(std::string("/state/") + kState[k]).data;
+  c.id = r.read_int("/state/id").data;
+  const std::size_t n = c.id.size();
+  for (int k = 0; k < 9; ++k)
+    if (state_field(c, k)->size() != n)
+      throw Error("checkpoint '" + path + "': /state/" + kState[k] + " has " +
+                  std::to_string(state_field(c, k)->size()) + " values (expected " +
+                  std::to_string(n) + " like /state/id)");
+  const auto a = r.read_int("/history/a").data, b = r.read_int("/history/b").data;
+  const auto d = r.read("/history/max_overlap").data, ft = r.read("/history/tangential").data,
+             mr = r.read("/history/rolling").data;
+  if (b.size() != a.size() || d.size() != a.size() || ft.size() != a.size() ||
+      mr.size() != a.size())
+    throw Error("checkpoint '" + path +
+                "': /history arrays differ in length (expected one length)");
+  for (std::size_t k = 0; k < a.size(); ++k) c.history.push_back({a[k], b[k], d[k], ft[k], mr[k]});
+  const std::string o = "/checkpoint";
+  c.scene_text = r.attribute_string(o, "scene_text");
+  c.integrator = r.attribute_string(o, "integrator");
+  c.step = r.attribute_int(o, "step");
+  c.punch_bottom0 = r.attribute_double(o, "punch_bottom0");
+  c.next_target = r.attribute_int(o, "next_target");
+  c.last_snapshot = r.attribute_int(o, "last_snapshot");
+  c.snapshots = r.attribute_int(o, "snapshots");
+  c.max_load = r.attribute_double(o, "max_load");
+  EnergyLedger& e = c.ledger;
+  e.dissipated.normal = r.attribute_double(o, "dissipated_normal");
+  e.dissipated.sliding = r.attribute_double(o, "dissipated_sliding");
+  e.dissipated.rolling = r.attribute_double(o, "dissipated_rolling");
+  e.damping = r.attribute_double(o, "damping");
+  e.work_punch = r.attribute_double(o, "work_punch");
+  e.work_walls = r.attribute_double(o, "work_walls");
+  e.reference = r.attribute_double(o, "reference");
+  return c;
+}
+
+Recorded read_recorded(const std::string& part_path, std::int64_t last_step) {
+  const h5::Reader r = h5::Reader::open(part_path);
+  Recorded out;
+  auto take = [&](const std::string& group, bool integer) {
+    Recorded::SeriesData s{group, r.read_series(group), integer, {}};
+    std::size_t keep = 0;
+    while (keep < s.series.step.size() && s.series.step[keep] <= last_step) ++keep;
+    const std::size_t per = keep ? s.series.value.data.size() / s.series.step.size() : 0;
+    if (integer) {
+      s.ints = r.read_int(group + "/value").data;
+      s.ints.resize(keep * per);
+    }
+    s.series.step.resize(keep);
+    s.series.time.resize(keep);
+    s.series.value.data.resize(keep * per);
+    if (keep) out.series.push_back(std::move(s));
+  };
+  for (const auto& name : r.children("/observables")) take("/observables/" + name, false);
+  if (r.exists("/particles/disks"))
+    for (const auto& name : r.children("/particles/disks"))
+      if (r.exists("/particles/disks/" + name + "/value"))
+        take("/particles/disks/" + name, name == "id");
+  if (r.exists("/contacts"))
+    for (std::size_t k = 0;; ++k) {
+      const std::string g = "/contacts/frame_" + std::to_string(k);
+      if (!r.exists(g)) break;
+      Recorded::ContactFrame f{r.attribute_int(g, "step"),
+                               r.attribute_double(g, "time"),
+                               r.attribute_double(g, "indentation"),
+                               r.read_int(g + "/i").data,
+                               r.read_int(g + "/j").data,
+                               r.read(g + "/normal_force").data,
+                               r.read(g + "/tangential_force").data};
+      if (f.step <= last_step) out.contacts.push_back(std::move(f));
+    }
+  return out;
+}
+
+void write_recorded(h5::File& f, const Recorded& rec) {
+  for (const auto& s : rec.series) {
+    const auto& shape = s.series.value.shape;
+    const std::vector<std::size_t> frame(shape.begin() + 1, shape.end());
+    std::size_t per = 1;
+    for (std::size_t d : frame) per *= d;
+    for (std::size_t k = 0; k < s.series.step.size(); ++k) {
+      if (s.integer)
+        f.append(s.group, s.series.step[k], s.series.time[k],
+                 std::span<const std::int64_t>(s.ints.data() + k * per, per), frame,
+                 s.series.value.unit);
+      else
+        f.append(s.group, s.series.step[k], s.series.time[k],
+                 std::span<const double>(s.series.value.data.data() + k * per, per), frame,
+                 s.series.value.unit);
+    }
+  }
+  for (const auto& c : rec.contacts)
+    f.contacts(c.step, c.time, c.indentation, c.i, c.j, c.normal_force, c.tangential_force);
+}
+
+}  // namespace vdem

@@ -1,0 +1,59 @@
+// vdem — checkpoints: everything a run needs to continue bitwise as if never stopped, and the
+// carry-over of what an interrupted results file recorded up to its last checkpoint.
+//
+// Bitwise resume rests on three facts: (1) the state is saved exactly (positions, velocities,
+// spins, rotations and the forces the next half-kick reuses, contact history by identity, the
+// cumulative ledger); (2) at every checkpoint the running simulation rebuilds its contact lists
+// at the next evaluation, and a resumed one builds them at the same evaluation from the same
+// positions, so both continue with identical lists and histories; (3) sums never depend on
+// anything else (fixed gather order, fixed reduction chunks).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "h5io.hpp"
+#include "simulation.hpp"
+
+namespace vdem {
+
+struct Checkpoint {
+  std::string scene_text;  // the run's resolved scene: a resume refuses a different one
+  std::string integrator;
+  std::int64_t step = 0;     // completed steps
+  double punch_bottom0 = 0;  // [L] where the punch started (not recomputed on resume)
+  std::int64_t next_target = 0, last_snapshot = -1, snapshots = 0;
+  double max_load = 0;  // [F]
+  EnergyLedger ledger;  // cumulative terms and reference
+  std::vector<double> x, y, angle, vx, vy, omega, fx, fy, torque;
+  std::vector<std::int64_t> id;
+  std::vector<ContactHistoryRecord> history;
+};
+
+// Written as "<path>.part" and renamed when complete, so a crash mid-write keeps the previous one.
+void write_checkpoint(const std::string& path, const Checkpoint& c);
+[[nodiscard]] Checkpoint read_checkpoint(const std::string& path);
+
+// The frames (series, snapshots, contact frames) of an interrupted results file with step <=
+// last_step, read into memory so the resumed run can write them into its new file first.
+struct Recorded {
+  struct SeriesData {
+    std::string group;
+    h5::Series series;
+    bool integer = false;
+    std::vector<std::int64_t> ints;  // value as integers when `integer`
+  };
+  struct ContactFrame {
+    std::int64_t step;
+    double time, indentation;
+    std::vector<std::int64_t> i, j;
+    std::vector<double> normal_force, tangential_force;
+  };
+  std::vector<SeriesData> series;
+  std::vector<ContactFrame> contacts;
+};
+[[nodiscard]] Recorded read_recorded(const std::string& part_path, std::int64_t last_step);
+void write_recorded(h5::File& f, const Recorded& r);
+
+}  // namespace vdem
