@@ -20,6 +20,7 @@
 #include "sim/h5io.hpp"
 #include "sim/run.hpp"
 #include "sim/scene.hpp"
+#include "tests/support/two_disk_scene.hpp"
 
 namespace fs = std::filesystem;
 
@@ -27,32 +28,7 @@ namespace {
 
 // Two disks of the paper's material on a floor; 1e-3 s at the paper's dt (54 steps). Every case
 // below changes one line of it. Line numbers are looked up in this text by the tests.
-const std::string kValid = R"(name = "tiny"
-[particles]
-density = 0.2476
-[[particles.list]]
-position = [0.5, 0.05]
-radius = 0.05
-[[particles.list]]
-position = [0.7, 0.05]
-radius = 0.05
-[domain]
-box = [0.0, 0.0, 2.0, 2.0]
-[[walls]]
-point = [0.0, 0.0]
-normal = [0.0, 1.0]
-[contact.particle_particle]
-k_normal = 3000.0
-unload_ratio = 10.0
-k_tangential = 3000.0
-friction = 0.1
-[run]
-dt = 1.843e-5
-duration = 1e-3
-gravity = [0.0, -386.4]
-[output]
-snapshot_every = 5e-4
-)";
+const std::string kValid = vdem::test::two_disk_scene("1e-3", "snapshot_every = 5e-4\n");
 
 // 1-based line of the first line of `text` that starts with `start`; 0 if none.
 int line_of(const std::string& text, const std::string& start) {

@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "sim/h5io.hpp"
+#include "tests/support/two_disk_scene.hpp"
 
 extern char** environ;
 
@@ -22,39 +23,14 @@ namespace {
 namespace fs = std::filesystem;
 
 // Two disks resting on a floor for a long time: the run is still going when the signal comes.
-const char* kScene = R"(name = "long"
-[particles]
-density = 0.2476
-[[particles.list]]
-position = [0.5, 0.05]
-radius = 0.05
-[[particles.list]]
-position = [0.7, 0.05]
-radius = 0.05
-[domain]
-box = [0.0, 0.0, 2.0, 2.0]
-[[walls]]
-point = [0.0, 0.0]
-normal = [0.0, 1.0]
-[contact.particle_particle]
-k_normal = 3000.0
-unload_ratio = 10.0
-k_tangential = 3000.0
-friction = 0.1
-[run]
-dt = 1.843e-5
-duration = 1000.0
-gravity = [0.0, -386.4]
-[output]
-observe_every = 1e-3
-)";
+const std::string kScene = vdem::test::two_disk_scene("1000.0", "observe_every = 1e-3\n");
 
 void interrupted_by(int sig) {
   const fs::path dir = fs::temp_directory_path() /
                        ("vdem-signal-" + std::to_string(::getpid()) + "-" + std::to_string(sig));
   fs::remove_all(dir);
   fs::create_directories(dir);
-  const std::string scene = (dir / "long.toml").string(), log = (dir / "log.txt").string();
+  const std::string scene = (dir / "tiny.toml").string(), log = (dir / "log.txt").string();
   std::ofstream(scene) << kScene;
   posix_spawn_file_actions_t fa;
   posix_spawn_file_actions_init(&fa);
@@ -70,7 +46,7 @@ void interrupted_by(int sig) {
   ASSERT_EQ(posix_spawn(&pid, VDEM_EXE, &fa, nullptr, argv.data(), environ), 0);
   posix_spawn_file_actions_destroy(&fa);
   // Wait until the run is stepping (its results file exists), then let it record a little.
-  const fs::path part = dir / "out" / "long.h5.part";
+  const fs::path part = dir / "out" / "tiny.h5.part";
   for (int k = 0; k < 600 && !fs::exists(part); ++k)
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   ASSERT_TRUE(fs::exists(part));
@@ -86,7 +62,7 @@ void interrupted_by(int sig) {
             std::string::npos)
       << text.str();
   EXPECT_NE(text.str().find("everything recorded so far is in"), std::string::npos) << text.str();
-  EXPECT_FALSE(fs::exists(dir / "out" / "long.h5"));  // never mistaken for a finished run
+  EXPECT_FALSE(fs::exists(dir / "out" / "tiny.h5"));  // never mistaken for a finished run
   const auto r = vdem::h5::Reader::open(part.string());
   EXPECT_EQ(
       r.attribute_string("/", "status").rfind("interrupted: signal " + std::to_string(sig), 0), 0u);
