@@ -55,6 +55,17 @@ struct ContactModel {
     }
   };
 
+  // Each law's constants, prepared once (no division left for the contact loop).
+  struct Coefficients {
+    typename Normal::Coefficients normal;
+    [[no_unique_address]] typename Tangential::Coefficients tangential;
+    [[no_unique_address]] typename Rolling::Coefficients rolling;
+  };
+  [[nodiscard]] static constexpr Coefficients prepare(const Params& p) noexcept {
+    return {Normal::prepare(p.normal), Tangential::prepare(p.tangential),
+            Rolling::prepare(p.rolling)};
+  }
+
   // The per-contact history; default-constructed = a new contact.
   struct History {
     typename Normal::State normal;
@@ -69,7 +80,7 @@ struct ContactModel {
   };
 
   // Evaluate a touching contact (k.overlap > 0). Pure: the caller commits `next`.
-  [[nodiscard]] static Result evaluate(const Params& p, const History& h,
+  [[nodiscard]] static Result evaluate(const Coefficients& p, const History& h,
                                        const ContactKinematics& k, double dt) noexcept {
     Result r{};
     const auto nr = Normal::evaluate(p.normal, h.normal, k.overlap);
@@ -89,6 +100,10 @@ struct ContactModel {
       r.load.couple = rr.torque;
     }
     return r;
+  }
+  [[nodiscard]] static Result evaluate(const Params& p, const History& h,
+                                       const ContactKinematics& k, double dt) noexcept {
+    return evaluate(prepare(p), h, k, dt);
   }
 
   // Energy held by a contact in history h at overlap `overlap` with effective radius r_eff.

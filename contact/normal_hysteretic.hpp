@@ -9,6 +9,7 @@
 #include <cmath>
 #include <string>
 
+#include "../kernels/branchless.hpp"
 #include "validate.hpp"
 
 namespace vdem {
@@ -28,6 +29,17 @@ struct HystereticNormal {
       return unload_ratio * k_load;
     }  // [F/L]
   };
+  // The constants of the law, derived once from Params (the hot loop divides by nothing).
+  struct Coefficients {
+    double k_load;     // K1 [F/L]
+    double k_unload;   // K2 = E_r K1 [F/L]
+    double residual;   // 1 - 1/E_r [-]: the K2 line through D meets zero force at residual D
+    double half_loss;  // (1 - 1/E_r) K1 / 2 [F/L]: dissipation_at(D) = half_loss D^2
+  };
+  [[nodiscard]] static constexpr Coefficients prepare(const Params& p) noexcept {
+    const double residual = 1 - 1 / p.unload_ratio;
+    return {p.k_load, p.k_unload(), residual, 0.5 * residual * p.k_load};
+  }
   struct State {
     double max_overlap = 0;  // D [L], largest overlap of this contact so far
   };
@@ -48,13 +60,18 @@ struct HystereticNormal {
   // The step's dissipation is dissipation_at(d) - dissipation_at(D), written as a product so it
   // is exactly 0 when D does not grow and never negative (a difference of two evaluations can
   // come out -1e-30 once the compiler contracts one of them into an FMA).
+  // Branch-free (min/max only), so a loop over contacts vectorises.
+  [[nodiscard]] static constexpr Result evaluate(const Coefficients& c, State s,
+                                                 double overlap) noexcept {
+    const double d = branchless::max(s.max_overlap, overlap);
+    const double unload = c.k_unload * (overlap - c.residual * d);
+    const double f = branchless::max(0.0, branchless::min(c.k_load * overlap, unload));
+    const double grown = d - s.max_overlap;  // >= 0, exactly 0 off the loading line
+    return {f, {d}, c.half_loss * grown * (d + s.max_overlap)};
+  }
   [[nodiscard]] static constexpr Result evaluate(const Params& p, State s,
                                                  double overlap) noexcept {
-    const double d = std::max(s.max_overlap, overlap);
-    const double unload = p.k_unload() * (overlap - (1 - 1 / p.unload_ratio) * d);
-    const double f = std::max(0.0, std::min(p.k_load * overlap, unload));
-    const double grown = d - s.max_overlap;  // >= 0, exactly 0 off the loading line
-    return {f, {d}, 0.5 * (1 - 1 / p.unload_ratio) * p.k_load * grown * (d + s.max_overlap)};
+    return evaluate(prepare(p), s, overlap);
   }
 
   // Elastic energy recoverable from a contact carrying `force`: it unloads along K2.

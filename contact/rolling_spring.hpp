@@ -35,6 +35,19 @@ struct RollingSpring {
       return lever_scale * r_eff + lever_fixed;  // [L]
     }
   };
+  struct Coefficients {
+    double k_rolling;      // K^m [F/rad]
+    double friction;       // tan(phi_m) [-]
+    double lever_scale;    // [-]
+    double lever_fixed;    // [L]
+    double inv_k_rolling;  // 1/K^m [rad/F]
+    [[nodiscard]] constexpr double lever(double r_eff) const noexcept {
+      return lever_scale * r_eff + lever_fixed;  // [L]
+    }
+  };
+  [[nodiscard]] static constexpr Coefficients prepare(const Params& p) noexcept {
+    return {p.k_rolling, p.friction, p.lever_scale, p.lever_fixed, 1 / p.k_rolling};
+  }
   struct State {
     double moment = 0;  // m_c [F], the force-like rolling spring
   };
@@ -45,14 +58,19 @@ struct RollingSpring {
   };
 
   // omega_rel = omega_i - omega_j [1/T]; normal_force [F]; r_eff = R* [L]; dt [T].
+  [[nodiscard]] static constexpr Result evaluate(const Coefficients& k, State s, double omega_rel,
+                                                 double normal_force, double r_eff,
+                                                 double dt) noexcept {
+    const double lever = k.lever(r_eff);
+    const CappedSpring c =
+        capped_increment(s.moment, -k.k_rolling * omega_rel * dt, k.friction * normal_force);
+    // Torque spring L m_c with stiffness K^m L: its energies are L times those of m_c / K^m.
+    return {lever * c.value, {c.value}, lever * c.dissipated_k * k.inv_k_rolling};
+  }
   [[nodiscard]] static constexpr Result evaluate(const Params& p, State s, double omega_rel,
                                                  double normal_force, double r_eff,
                                                  double dt) noexcept {
-    const double lever = p.lever(r_eff);
-    const CappedSpring c =
-        capped_increment(s.moment, -p.k_rolling * omega_rel * dt, p.friction * normal_force);
-    // Torque spring L m_c with stiffness K^m L: its energies are L times those of m_c / K^m.
-    return {lever * c.value, {c.value}, lever * c.dissipated_k / p.k_rolling};
+    return evaluate(prepare(p), s, omega_rel, normal_force, r_eff, dt);
   }
 
   [[nodiscard]] static constexpr double stored_energy(const Params& p, State s,
@@ -67,6 +85,8 @@ struct NoRolling {
   struct Params {
     [[nodiscard]] std::string validate() const { return {}; }
   };
+  struct Coefficients {};
+  [[nodiscard]] static constexpr Coefficients prepare(const Params&) noexcept { return {}; }
   struct State {};
 };
 

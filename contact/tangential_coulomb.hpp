@@ -7,6 +7,7 @@
 #include <cmath>
 #include <string>
 
+#include "../kernels/branchless.hpp"
 #include "validate.hpp"
 
 namespace vdem {
@@ -23,15 +24,15 @@ struct CappedSpring {
   double value;         // the spring's new value, |value| <= cap
   double dissipated_k;  // >= 0; divided by the stiffness it is the energy dissipated [F L]
 };
+// Branch-free: with no slip |slip| = 0 makes the energy exactly 0, so the hot loop vectorises.
 [[nodiscard]] constexpr CappedSpring capped_increment(double old_value, double increment,
                                                       double cap) noexcept {
   const double trial = old_value + increment;
-  const double value = std::clamp(trial, -cap, cap);
+  const double value = branchless::clamp(trial, -cap, cap);
   const double slip = trial - value;
-  if (slip == 0) return {value, 0.0};
   const double c = std::abs(value);
   const double p = slip > 0 ? old_value : -old_value;  // old value along the slip direction
-  return {value, 0.5 * std::abs(slip) * (c + std::max(p, c))};
+  return {value, 0.5 * std::abs(slip) * (c + branchless::max(p, c))};
 }
 
 struct CoulombSpring {
@@ -44,6 +45,14 @@ struct CoulombSpring {
       return require_non_negative("friction (tan phi)", friction);
     }
   };
+  struct Coefficients {
+    double k_tangential;      // K^s [F/L]
+    double friction;          // tan(phi) [-]
+    double inv_k_tangential;  // 1/K^s [L/F]
+  };
+  [[nodiscard]] static constexpr Coefficients prepare(const Params& p) noexcept {
+    return {p.k_tangential, p.friction, 1 / p.k_tangential};
+  }
   struct State {
     double force = 0;  // f_s [F], along t
   };
@@ -54,11 +63,15 @@ struct CoulombSpring {
   };
 
   // v_t = v_c . t [L/T]; normal_force = f_n [F] >= 0; dt [T].
-  [[nodiscard]] static constexpr Result evaluate(const Params& p, State s, double v_t,
+  [[nodiscard]] static constexpr Result evaluate(const Coefficients& k, State s, double v_t,
                                                  double normal_force, double dt) noexcept {
     const CappedSpring c =
-        capped_increment(s.force, -p.k_tangential * v_t * dt, p.friction * normal_force);
-    return {c.value, {c.value}, c.dissipated_k / p.k_tangential};
+        capped_increment(s.force, -k.k_tangential * v_t * dt, k.friction * normal_force);
+    return {c.value, {c.value}, c.dissipated_k * k.inv_k_tangential};
+  }
+  [[nodiscard]] static constexpr Result evaluate(const Params& p, State s, double v_t,
+                                                 double normal_force, double dt) noexcept {
+    return evaluate(prepare(p), s, v_t, normal_force, dt);
   }
 
   [[nodiscard]] static constexpr double stored_energy(const Params& p, State s) noexcept {
@@ -72,6 +85,8 @@ struct NoTangential {
   struct Params {
     [[nodiscard]] std::string validate() const { return {}; }
   };
+  struct Coefficients {};
+  [[nodiscard]] static constexpr Coefficients prepare(const Params&) noexcept { return {}; }
   struct State {};
 };
 
