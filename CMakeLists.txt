@@ -25,6 +25,11 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 # Warnings and tuning apply to vdem's own targets only (not to consumers of the package).
 add_library(vdem_options INTERFACE)
 target_compile_options(vdem_options INTERFACE -Wall -Wextra -Wpedantic $<$<BOOL:${VDEM_WERROR}>:-Werror>)
+# The hot contact loop (contact/pair_batch.hpp) vectorises under `#pragma omp simd`; sqrt must not
+# set errno for that (vdem reads no errno). Consumers of the headers get a correct scalar loop
+# without these flags.
+target_compile_options(vdem_options INTERFACE -fopenmp-simd -fno-math-errno)
+target_compile_definitions(vdem_options INTERFACE VDEM_OPENMP_SIMD=1)
 if(VDEM_NATIVE AND NOT VDEM_SANITIZE)
   target_compile_options(vdem_options INTERFACE -march=native)
 endif()

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "contact/model.hpp"
+#include "contact/pair_batch.hpp"
 #include "error.hpp"
 #include "integrators/system.hpp"
 #include "kernels/geometry.hpp"
@@ -104,7 +105,19 @@ class Simulation {
   };
 
   Simulation(Particles p, std::vector<HalfPlane> walls, std::optional<PunchBody> punch, Config c)
-      : p_(std::move(p)), walls_(std::move(walls)), punch_(punch), c_(c), nb_(c.skin) {
+      : p_(std::move(p)),
+        walls_(std::move(walls)),
+        punch_(punch),
+        c_(c),
+        nb_(c.skin),
+        pair_coeff_(PairModel::prepare(c.pair)),
+        wall_coeff_(WallModel::prepare(c.wall)),
+        punch_coeff_(WallModel::prepare(c.punch)) {
+    // The contact loop trusts the radii (they never change): check them once here.
+    for (std::size_t k = 0; k < p_.size(); ++k)
+      if (!(p_.radius[k] > 0) || !std::isfinite(p_.radius[k]))
+        throw Error("particle id " + std::to_string(p_.id[k]) + " has radius " +
+                    std::to_string(p_.radius[k]) + ": expected a finite number > 0");
     blocks_[0] = {p_.x.data(), p_.vx.data(), p_.inv_mass.data(), p_.fx.data(), p_.size()};
     blocks_[1] = {p_.y.data(), p_.vy.data(), p_.inv_mass.data(), p_.fy.data(), p_.size()};
     blocks_[2] = {p_.angle.data(), p_.omega.data(), p_.inv_inertia.data(), p_.torque.data(),
@@ -359,7 +372,7 @@ class Simulation {
     pair_history_ = std::move(carried);
     pair_next_.assign(pairs.size(), {});
     old_pairs_.assign(pairs.begin(), pairs.end());
-    pair_load_.assign(pairs.size() * 4, 0.0);
+    pair_load_.assign(pairs.size() * pair_load_stride, 0.0);
     // Incidence lists: each particle's pairs in increasing pair index (the gather order).
     const std::size_t n = p_.size();
     inc_offset_.assign(n + 1, 0);
@@ -442,79 +455,57 @@ class Simulation {
     const auto pairs = nb_.pairs();
     const std::size_t np = pairs.size();
     const std::size_t nchunks = (np + chunk - 1) / chunk;
-    chunk_diss_.assign(nchunks, {});
-    chunk_contacts_.assign(nchunks, 0);
-    chunk_overlap_.assign(nchunks, 0.0);
-    chunk_error_.assign(nchunks, -1);
+    chunk_summary_.resize(nchunks);
+    const PairParticles view{p_.x.data(),  p_.y.data(),     p_.vx.data(),
+                             p_.vy.data(), p_.omega.data(), p_.radius.data()};
+    const auto& coeff = pair_coeff_;
     const double dt = c_.dt;
-    const double guard = c_.max_overlap_ratio;
+    const PairIndex* pp = pairs.data();
+    const auto* h = pair_history_.data();
+    auto* next = pair_next_.data();
+    double* load = pair_load_.data();
+    PairBatchSummary* summary = chunk_summary_.data();
 #pragma omp parallel for schedule(static)
-    for (std::size_t ch = 0; ch < nchunks; ++ch) {
-      Dissipation diss;
-      std::size_t contacts = 0;
-      double worst = 0;
-      const std::size_t end = std::min(np, (ch + 1) * chunk);
-      for (std::size_t k = ch * chunk; k < end; ++k) {
-        const PairIndex q = pairs[k];
-        const auto g = disk_disk(disk(q.i), disk(q.j));
-        double* out = &pair_load_[4 * k];
-        if (!g.in_contact()) {
-          const auto& h = pair_history_[k];
-          if (h.normal.max_overlap > 0) {
-            const double ri = p_.radius[q.i], rj = p_.radius[q.j];
-            release<PairModel>(c_.pair, h, ri * rj / (ri + rj), diss);
-          }
-          pair_next_[k] = {};
-          out[0] = out[1] = out[2] = out[3] = 0;
-          if (g.is_error() && chunk_error_[ch] < 0) chunk_error_[ch] = std::int64_t(k);
-          continue;
-        }
-        const auto r = PairModel::evaluate(c_.pair, pair_history_[k], g.k, dt);
-        const PairBodyLoads b = moment_update(r.load, g.k.r_i, g.k.r_j);
-        out[0] = b.i.force.x();
-        out[1] = b.i.force.y();
-        out[2] = b.i.torque;
-        out[3] = b.j.torque;
-        pair_next_[k] = r.next;
-        diss += r.dissipated;
-        ++contacts;
-        worst = std::max(worst, g.k.overlap / std::min(p_.radius[q.i], p_.radius[q.j]));
-      }
-      chunk_diss_[ch] = diss;
-      chunk_contacts_[ch] = contacts;
-      chunk_overlap_[ch] = worst;
-    }
-    std::size_t contacts = 0;
+    for (std::size_t ch = 0; ch < nchunks; ++ch)
+      summary[ch] = evaluate_pairs<PairModel>(coeff, dt, view, pp, h, next, load, ch * chunk,
+                                              std::min(np, (ch + 1) * chunk));
+    std::size_t contacts = 0, coincident = 0;
     double worst = 0;
-    for (std::size_t ch = 0; ch < nchunks; ++ch) {
-      if (chunk_error_[ch] >= 0) {
-        const PairIndex q = pairs[std::size_t(chunk_error_[ch])];
-        fail_contact(q.i, q.j, to_string(disk_disk(disk(q.i), disk(q.j)).status));
-      }
-      pending_.dissipated += chunk_diss_[ch];
-      contacts += chunk_contacts_[ch];
-      worst = std::max(worst, chunk_overlap_[ch]);
+    for (std::size_t ch = 0; ch < nchunks; ++ch) {  // fixed order: thread-count independent
+      pending_.dissipated += chunk_summary_[ch].dissipated;
+      contacts += chunk_summary_[ch].contacts;
+      coincident += chunk_summary_[ch].coincident;
+      worst = std::max(worst, chunk_summary_[ch].worst_overlap_ratio);
     }
     stats_.contacts = contacts;
     stats_.max_overlap_ratio = worst;
-    if (worst > guard) {
-      for (std::size_t k = 0; k < np; ++k) {
-        const auto g = disk_disk(disk(pairs[k].i), disk(pairs[k].j));
-        const double rmin = std::min(p_.radius[pairs[k].i], p_.radius[pairs[k].j]);
-        if (g.in_contact() && g.k.overlap / rmin > guard) {
-          std::ostringstream os;
-          os << "overlap " << g.k.overlap << " is " << g.k.overlap / rmin
-             << " of the smaller radius " << rmin << ", beyond max_overlap_fraction = " << guard
-             << " (time step too large or stiffness too small?)";
-          fail_contact(pairs[k].i, pairs[k].j, os.str());
-        }
+    if (coincident > 0 || worst > c_.max_overlap_ratio) report_pair_failure();
+  }
+
+  // The first failing pair in list order, through the reference kernels, named in the error.
+  [[noreturn]] void report_pair_failure() const {
+    const auto pairs = nb_.pairs();
+    const double guard = c_.max_overlap_ratio;
+    for (const PairIndex& q : pairs) {
+      const auto g = disk_disk(disk(q.i), disk(q.j));
+      if (g.is_error()) fail_contact(q.i, q.j, to_string(g.status));
+      const double rmin = std::min(p_.radius[q.i], p_.radius[q.j]);
+      if (g.in_contact() && g.k.overlap / rmin > guard) {
+        std::ostringstream os;
+        os << "overlap " << g.k.overlap << " is " << g.k.overlap / rmin << " of the smaller radius "
+           << rmin << ", beyond max_overlap_fraction = " << guard
+           << " (time step too large or stiffness too small?)";
+        fail_contact(q.i, q.j, os.str());
       }
     }
+    throw Error("runaway at step " + std::to_string(steps_ + 1) +
+                ": a pair failed in the contact loop but not in the reference kernels");
   }
 
   // One rigid-side contact (wall or punch) of particle k.
   template <class Geometry>
   void side_contact(std::size_t k, const Geometry& g, const typename WallModel::Params& prm,
+                    const typename WallModel::Coefficients& coeff,
                     const typename WallModel::History& h, typename WallModel::History& next,
                     SideLoad& load, std::int64_t tag) {
     if (!g.in_contact()) {
@@ -530,7 +521,7 @@ class Simulation {
          << " of R = " << g.k.r_eff << ", beyond max_overlap_fraction = " << c_.max_overlap_ratio;
       fail_contact(std::int64_t(k), tag, os.str());
     }
-    const auto r = WallModel::evaluate(prm, h, g.k, c_.dt);
+    const auto r = WallModel::evaluate(coeff, h, g.k, c_.dt);
     next = r.next;
     pending_.dissipated += r.dissipated;
     load = {r.load.force.x(), r.load.force.y(), cross(g.k.r_i, r.load.force) + r.load.couple};
@@ -541,8 +532,8 @@ class Simulation {
     for (std::size_t c = 0; c < wall_cand_.size(); ++c) {
       const std::size_t k = wall_cand_[c].particle;
       const std::uint32_t w = wall_cand_[c].wall;
-      side_contact(k, disk_half_plane(disk(k), walls_[w]), c_.wall, wall_history_[c], wall_next_[c],
-                   wall_load_[c], -1 - std::int64_t(w));
+      side_contact(k, disk_half_plane(disk(k), walls_[w]), c_.wall, wall_coeff_, wall_history_[c],
+                   wall_next_[c], wall_load_[c], -1 - std::int64_t(w));
       wall_force_ += Vec2{wall_load_[c].fx, wall_load_[c].fy};
     }
   }
@@ -556,8 +547,8 @@ class Simulation {
     Vec2 on_particles = Vec2::Zero();
     for (std::size_t c = 0; c < punch_cand_.size(); ++c) {
       const std::size_t k = punch_cand_[c];
-      side_contact(k, disk_convex_polygon(disk(k), v, motion), c_.punch, punch_history_[c],
-                   punch_next_[c], punch_load_[c], punch_tag);
+      side_contact(k, disk_convex_polygon(disk(k), v, motion), c_.punch, punch_coeff_,
+                   punch_history_[c], punch_next_[c], punch_load_[c], punch_tag);
       on_particles += Vec2{punch_load_[c].fx, punch_load_[c].fy};
     }
     punch_force_ = -on_particles;
@@ -574,17 +565,14 @@ class Simulation {
     for (std::size_t k = 0; k < n; ++k) {
       double fx = weight_x_[k], fy = weight_y_[k], tq = 0;
       for (std::uint32_t e = offset[k]; e < offset[k + 1]; ++e) {
-        const std::uint32_t code = entry[e];
-        const double* l = load + 4 * (code >> 1);
-        if (code & 1u) {  // particle is j of the pair
-          fx -= l[0];
-          fy -= l[1];
-          tq += l[3];
-        } else {
-          fx += l[0];
-          fy += l[1];
-          tq += l[2];
-        }
+        // code = 2 pair + side (0: i, 1: j). j takes minus the force (an exact negation, so the
+        // sum is bitwise that of subtracting) and the slot's second torque.
+        const std::uint32_t code = entry[e], side = code & 1u;
+        const double* l = load + pair_load_stride * (code >> 1);
+        const double sign = side ? -1.0 : 1.0;
+        fx += sign * l[0];
+        fy += sign * l[1];
+        tq += l[2 + side];
       }
       p_.fx[k] = fx;
       p_.fy[k] = fy;
@@ -690,10 +678,9 @@ class Simulation {
   std::vector<typename WallModel::History> punch_history_, punch_next_;
   std::vector<SideLoad> punch_load_;
 
-  std::vector<Dissipation> chunk_diss_;
-  std::vector<std::size_t> chunk_contacts_;
-  std::vector<double> chunk_overlap_;
-  std::vector<std::int64_t> chunk_error_;
+  typename PairModel::Coefficients pair_coeff_;
+  typename WallModel::Coefficients wall_coeff_, punch_coeff_;
+  std::vector<PairBatchSummary> chunk_summary_;
 
   Pending pending_;
   EnergyLedger ledger_;

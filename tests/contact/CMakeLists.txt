@@ -3,3 +3,4 @@ vdem_test(NAME test_contact_laws
                   test_critical_dt.cpp test_validate.cpp
           LABELS unit property)
 vdem_test(NAME test_contact_model SOURCES test_model.cpp LABELS unit property)
+vdem_test(NAME test_pair_batch SOURCES test_pair_batch.cpp LABELS unit property)

@@ -1,0 +1,205 @@
+// The fused hot-loop kernel (contact/pair_batch.hpp) against the composition it replaces:
+// disk_disk + ContactModel::evaluate + moment_update per pair, and for a pair that stops touching
+// the energy its springs held. Random batches mix touching and separated pairs, random histories,
+// every model, lengths that are not a multiple of the block, and particles shared between pairs.
+// Tolerance: the two compute the same formulas in different association (n = d (1/|d|) against
+// d/|d|, |d|^2 with or without a fused multiply-add, the torque as -a_i f_s against r_i x F with
+// |n|^2 = 1 assumed), so each value may differ by a few ulps of the largest term it is made of.
+// The overlap R_i + R_j - |d| carries a few ulps of R_i + R_j (not of the overlap), so a force
+// may differ by K2 * 1e-13 (R_i + R_j) beyond 1e-12 of itself; torques by that times the levers.
+#include <gtest/gtest.h>
+#include <rapidcheck/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "contact/model.hpp"
+#include "contact/pair_batch.hpp"
+#include "kernels/geometry.hpp"
+#include "kernels/moment_update.hpp"
+#include "random_contact.hpp"
+
+namespace vdem {
+namespace {
+
+using testing::random_history;
+using testing::random_params;
+using testing::random_unit;
+using testing::random_vec;
+using testing::uniform;
+
+struct Scene {
+  std::vector<double> x, y, vx, vy, omega, radius;
+  std::vector<PairIndex> pairs;
+  [[nodiscard]] PairParticles view() const {
+    return {x.data(), y.data(), vx.data(), vy.data(), omega.data(), radius.data()};
+  }
+  [[nodiscard]] Disk disk(std::uint32_t k) const {
+    return {{x[k], y[k]}, {vx[k], vy[k]}, omega[k], radius[k], 1.0};
+  }
+};
+
+// n_pairs pairs over few particles: a particle appears in several pairs, about 1 in 4 pairs is
+// separated (the rest overlap by up to 20 % of the smaller radius).
+Scene random_scene(std::size_t n_pairs) {
+  Scene s;
+  const std::size_t n = 2 * n_pairs;
+  for (std::size_t k = 0; k < n; ++k) {
+    s.radius.push_back(uniform(0.2, 2));
+    const Vec2 p = random_vec(3), v = random_vec(3);
+    s.x.push_back(p.x());
+    s.y.push_back(p.y());
+    s.vx.push_back(v.x());
+    s.vy.push_back(v.y());
+    s.omega.push_back(uniform(-5, 5));
+  }
+  // Place j of each pair relative to i so that the pair touches, or not.
+  for (std::size_t k = 0; k < n_pairs; ++k) {
+    const auto i = std::uint32_t(k), j = std::uint32_t(n_pairs + k);
+    const double reach = s.radius[i] + s.radius[j];
+    const bool separated = *rc::gen::inRange(0, 4) == 0;
+    const double gap = separated ? -uniform(1e-6, 0.3) * reach
+                                 : uniform(1e-4, 0.2) * std::min(s.radius[i], s.radius[j]);
+    const Vec2 d = (reach - gap) * random_unit();
+    s.x[j] = s.x[i] - d.x();
+    s.y[j] = s.y[i] - d.y();
+    s.pairs.push_back({i, j});
+  }
+  return s;
+}
+
+template <class Model>
+typename Model::Params params_of(const PaperModel::Params& p) {
+  typename Model::Params out{};
+  out.normal = p.normal;
+  if constexpr (Model::has_tangential) out.tangential = p.tangential;
+  if constexpr (Model::has_rolling) out.rolling = p.rolling;
+  return out;
+}
+
+template <class Model>
+typename Model::History history_of(const PaperModel::History& h) {
+  typename Model::History out{};
+  out.normal = h.normal;
+  if constexpr (Model::has_tangential) out.tangential = h.tangential;
+  if constexpr (Model::has_rolling) out.rolling = h.rolling;
+  return out;
+}
+
+template <class Model>
+void check_against_composition() {
+  const std::size_t n_pairs = *rc::gen::inRange<std::size_t>(1, 3 * detail::pair_block + 7);
+  const Scene s = random_scene(n_pairs);
+  const PaperModel::Params paper = random_params();
+  const auto prm = params_of<Model>(paper);
+  const double dt = uniform(1e-6, 1e-3);
+  std::vector<typename Model::History> h(n_pairs), next(n_pairs);
+  for (std::size_t k = 0; k < n_pairs; ++k) {
+    const double reach = s.radius[s.pairs[k].i] + s.radius[s.pairs[k].j];
+    h[k] = history_of<Model>(random_history(paper, uniform(1e-4, 0.2) * reach));
+  }
+  std::vector<double> load(pair_load_stride * n_pairs, -1.0);
+  const PairBatchSummary got =
+      evaluate_pairs<Model>(Model::prepare(prm), dt, s.view(), s.pairs.data(), h.data(),
+                            next.data(), load.data(), 0, n_pairs);
+  Dissipation want;
+  double loss_tol = 0;
+  std::size_t contacts = 0;
+  double worst = 0;
+  for (std::size_t k = 0; k < n_pairs; ++k) {
+    const PairIndex q = s.pairs[k];
+    const auto g = disk_disk(s.disk(q.i), s.disk(q.j));
+    const double* l = &load[pair_load_stride * k];
+    if (!g.in_contact()) {
+      RC_ASSERT(l[0] == 0.0 && l[1] == 0.0 && l[2] == 0.0 && l[3] == 0.0);
+      RC_ASSERT(next[k].normal.max_overlap == 0.0);
+      const double r_eff = g.k.r_eff > 0
+                               ? g.k.r_eff
+                               : s.radius[q.i] * s.radius[q.j] / (s.radius[q.i] + s.radius[q.j]);
+      const StoredEnergy e = Model::stored_energy(prm, h[k], 0.0, r_eff);
+      want.sliding += e.tangential;
+      want.rolling += e.rolling;
+      continue;
+    }
+    ++contacts;
+    worst = std::max(worst, g.k.overlap / std::min(s.radius[q.i], s.radius[q.j]));
+    const auto r = Model::evaluate(prm, h[k], g.k, dt);
+    const PairBodyLoads b = moment_update(r.load, g.k.r_i, g.k.r_j);
+    const double reach = s.radius[q.i] + s.radius[q.j];
+    const double f_tol = 1e-12 * (std::abs(r.load.force.x()) + std::abs(r.load.force.y())) +
+                         1e-13 * prm.normal.k_unload() * reach;
+    const double t_tol = f_tol * reach + 1e-12 * std::abs(r.load.couple);
+    RC_ASSERT(std::abs(l[0] - b.i.force.x()) <= f_tol);
+    RC_ASSERT(std::abs(l[1] - b.i.force.y()) <= f_tol);
+    RC_ASSERT(std::abs(l[2] - b.i.torque) <= t_tol);
+    RC_ASSERT(std::abs(l[3] - b.j.torque) <= t_tol);
+    RC_ASSERT(std::abs(next[k].normal.max_overlap - r.next.normal.max_overlap) <= 1e-13 * reach);
+    if constexpr (Model::has_tangential)
+      RC_ASSERT(std::abs(next[k].tangential.force - r.next.tangential.force) <= f_tol);
+    if constexpr (Model::has_rolling)
+      RC_ASSERT(std::abs(next[k].rolling.moment - r.next.rolling.moment) <= f_tol);
+    // Energies: a force error times the step's displacement scale (overlap, slip) bounds them.
+    loss_tol +=
+        f_tol * (reach + std::abs(r.next.normal.max_overlap)) + 1e-12 * r.dissipated.total();
+    want += r.dissipated;
+  }
+  RC_ASSERT(got.contacts == contacts);
+  RC_ASSERT(got.coincident == 0u);
+  RC_ASSERT(std::abs(got.worst_overlap_ratio - worst) <= 1e-12 * worst);
+  // Sums of non-negative terms in another order, plus each term's own tolerance.
+  const double sum_tol = loss_tol + 1e-12 * want.total();
+  RC_ASSERT(std::abs(got.dissipated.normal - want.normal) <= sum_tol);
+  RC_ASSERT(std::abs(got.dissipated.sliding - want.sliding) <= sum_tol);
+  RC_ASSERT(std::abs(got.dissipated.rolling - want.rolling) <= sum_tol);
+}
+
+RC_GTEST_PROP(PairBatch, PaperModelMatchesTheComposedKernels, ()) {
+  check_against_composition<PaperModel>();
+}
+RC_GTEST_PROP(PairBatch, NoRollingModelMatchesTheComposedKernels, ()) {
+  check_against_composition<NoRollingModel>();
+}
+RC_GTEST_PROP(PairBatch, FrictionlessModelMatchesTheComposedKernels, ()) {
+  check_against_composition<FrictionlessModel>();
+}
+
+// A range [begin, end) evaluates exactly those pairs and leaves every other slot untouched.
+TEST(PairBatch, EvaluatesOnlyItsRange) {
+  Scene s;
+  for (int k = 0; k < 4; ++k) {
+    s.x.push_back(0.0 + 1.9 * k);
+    s.y.push_back(0);
+    s.vx.push_back(0);
+    s.vy.push_back(0);
+    s.omega.push_back(0);
+    s.radius.push_back(1);
+  }
+  s.pairs = {{0, 1}, {1, 2}, {2, 3}};
+  const auto c = PaperModel::prepare({{1e3, 2}, {1e3, 0.5}, {10, 0.1, 1, 0}});
+  std::vector<PaperModel::History> h(3), next(3, {{7}, {7}, {7}});
+  std::vector<double> load(12, 7.0);
+  const auto sum = evaluate_pairs<PaperModel>(c, 1e-4, s.view(), s.pairs.data(), h.data(),
+                                              next.data(), load.data(), 1, 2);
+  EXPECT_EQ(sum.contacts, 1u);
+  EXPECT_NEAR(load[4], -1e3 * 0.1, 1e-12);  // K1 overlap, pushing i = 1 towards -x
+  for (int k : {0, 1, 2, 3, 8, 9, 10, 11}) EXPECT_EQ(load[std::size_t(k)], 7.0) << k;
+  EXPECT_EQ(next[0].normal.max_overlap, 7.0);
+  EXPECT_EQ(next[2].normal.max_overlap, 7.0);
+  EXPECT_NEAR(next[1].normal.max_overlap, 0.1, 1e-15);
+}
+
+// Coincident centres in contact are counted, not hidden.
+TEST(PairBatch, CountsCoincidentCentres) {
+  Scene s{{1, 1}, {2, 2}, {0, 0}, {0, 0}, {0, 0}, {0.5, 0.5}, {{0, 1}}};
+  const auto c = NoRollingModel::prepare({{1e3, 2}, {1e3, 0.5}, {}});
+  std::vector<NoRollingModel::History> h(1), next(1);
+  std::vector<double> load(4);
+  const auto sum = evaluate_pairs<NoRollingModel>(c, 1e-4, s.view(), s.pairs.data(), h.data(),
+                                                  next.data(), load.data(), 0, 1);
+  EXPECT_EQ(sum.coincident, 1u);
+  EXPECT_EQ(sum.contacts, 1u);
+}
+
+}  // namespace
+}  // namespace vdem
