@@ -25,15 +25,8 @@
 
 #include "../kernels/branchless.hpp"
 #include "../kernels/neighbor_grid.hpp"
+#include "../kernels/openmp.hpp"
 #include "model.hpp"
-
-// `#pragma omp simd` where the compiler honours it (-fopenmp or -fopenmp-simd; vdem::vdem adds
-// -fopenmp-simd for its users), nothing otherwise.
-#if defined(_OPENMP) || defined(VDEM_OPENMP_SIMD)
-#define VDEM_PRAGMA(x) _Pragma(#x)
-#else
-#define VDEM_PRAGMA(x)
-#endif
 
 namespace vdem {
 

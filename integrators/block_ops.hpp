@@ -7,15 +7,21 @@
 #include <cstddef>
 #include <span>
 
+#include "../kernels/openmp.hpp"
 #include "system.hpp"
 
 namespace vdem::integrators {
+
+// Inside an OpenMP parallel region the loops below share their elements among the threads
+// (orphaned `omp for`, static schedule, no barrier); outside one they run on the calling thread.
+// Each element is updated alone, so the result is the same for any thread count.
 
 // v <- v + h * force / m   (h [T])
 inline void kick(const DofBlock& b, double h) noexcept {
   double* __restrict v = b.v;
   const double* __restrict w = b.inv_mass;
   const double* __restrict f = b.force;
+  VDEM_PRAGMA(omp for simd schedule(static) nowait)
   for (std::size_t i = 0; i < b.n; ++i) v[i] += h * w[i] * f[i];
 }
 
@@ -23,19 +29,33 @@ inline void kick(const DofBlock& b, double h) noexcept {
 inline void drift(const DofBlock& b, double h) noexcept {
   double* __restrict q = b.q;
   const double* __restrict v = b.v;
+  VDEM_PRAGMA(omp for simd schedule(static) nowait)
   for (std::size_t i = 0; i < b.n; ++i) q[i] += h * v[i];
+}
+
+// Systems this large update their blocks with all threads: one parallel region per call.
+inline constexpr std::size_t parallel_dofs = 8192;
+
+[[nodiscard]] inline std::size_t total_dofs(std::span<const DofBlock> blocks) noexcept {
+  std::size_t n = 0;
+  for (const DofBlock& b : blocks) n += b.n;
+  return n;
 }
 
 template <class S>
 void kick_all(S& s, double h) noexcept {
   const auto& blocks = s.dof_blocks();  // binds a returned-by-value container for the loop
-  for (const DofBlock& b : std::span<const DofBlock>(blocks)) kick(b, h);
+  const std::span<const DofBlock> bs(blocks);
+  VDEM_PRAGMA(omp parallel if (total_dofs(bs) >= parallel_dofs))
+  for (const DofBlock& b : bs) kick(b, h);
 }
 
 template <class S>
 void drift_all(S& s, double h) noexcept {
   const auto& blocks = s.dof_blocks();
-  for (const DofBlock& b : std::span<const DofBlock>(blocks)) drift(b, h);
+  const std::span<const DofBlock> bs(blocks);
+  VDEM_PRAGMA(omp parallel if (total_dofs(bs) >= parallel_dofs))
+  for (const DofBlock& b : bs) drift(b, h);
 }
 
 }  // namespace vdem::integrators

@@ -15,6 +15,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <exception>
 #include <limits>
 #include <optional>
 #include <span>
@@ -144,13 +145,8 @@ class Simulation {
       }
     }
     pending_ = {};
-    pair_loop();
-    wall_loop();
-    punch_loop(t);
-    if (c_.local_damping > 0)
-      gather<true>();
-    else
-      gather<false>();
+    evaluate_contacts(t);
+    if (c_.local_damping > 0) damp();
   }
 
   void commit() {
@@ -451,9 +447,12 @@ class Simulation {
       d.rolling += Model::RollingLaw::stored_energy(prm.rolling, h.rolling, r_eff);
   }
 
-  void pair_loop() {
+  // One parallel region per evaluation: the pair chunks (static schedule), with the walls and the
+  // punch on one thread alongside them, then the per-particle gather. Side loads are added after
+  // the region, serially, in candidate order. An exception inside the region is carried out of it.
+  void evaluate_contacts(double t) {
     const auto pairs = nb_.pairs();
-    const std::size_t np = pairs.size();
+    const std::size_t np = pairs.size(), n = p_.size();
     const std::size_t nchunks = (np + chunk - 1) / chunk;
     chunk_summary_.resize(nchunks);
     const PairParticles view{p_.x.data(),  p_.y.data(),     p_.vx.data(),
@@ -465,10 +464,49 @@ class Simulation {
     auto* next = pair_next_.data();
     double* load = pair_load_.data();
     PairBatchSummary* summary = chunk_summary_.data();
-#pragma omp parallel for schedule(static)
-    for (std::size_t ch = 0; ch < nchunks; ++ch)
-      summary[ch] = evaluate_pairs<PairModel>(coeff, dt, view, pp, h, next, load, ch * chunk,
-                                              std::min(np, (ch + 1) * chunk));
+    const std::uint32_t* entry = inc_entry_.data();
+    const std::uint32_t* offset = inc_offset_.data();
+    double* fx_out = p_.fx.data();
+    double* fy_out = p_.fy.data();
+    double* tq_out = p_.torque.data();
+    const double* wx = weight_x_.data();
+    const double* wy = weight_y_.data();
+    std::exception_ptr side_error;
+    bool finite = true;
+#pragma omp parallel
+    {
+#pragma omp single nowait
+      {
+        try {
+          wall_loop();
+          punch_loop(t);
+        } catch (...) {
+          side_error = std::current_exception();
+        }
+      }
+#pragma omp for schedule(dynamic, 1)
+      for (std::size_t ch = 0; ch < nchunks; ++ch)
+        summary[ch] = evaluate_pairs<PairModel>(coeff, dt, view, pp, h, next, load, ch * chunk,
+                                                std::min(np, (ch + 1) * chunk));
+#pragma omp for schedule(static) reduction(&& : finite)
+      for (std::size_t k = 0; k < n; ++k) {
+        double fx = wx[k], fy = wy[k], tq = 0;
+        for (std::uint32_t e = offset[k]; e < offset[k + 1]; ++e) {
+          // code = 2 pair + side (0: i, 1: j). j takes minus the force (an exact negation, so
+          // the sum is bitwise that of subtracting) and the slot's second torque.
+          const std::uint32_t code = entry[e], side = code & 1u;
+          const double* l = load + pair_load_stride * (code >> 1);
+          const double sign = side ? -1.0 : 1.0;
+          fx += sign * l[0];
+          fy += sign * l[1];
+          tq += l[2 + side];
+        }
+        fx_out[k] = fx;
+        fy_out[k] = fy;
+        tq_out[k] = tq;
+        finite = finite && std::isfinite(fx + fy + tq);  // inf - inf is NaN: never missed
+      }
+    }
     std::size_t contacts = 0, coincident = 0;
     double worst = 0;
     for (std::size_t ch = 0; ch < nchunks; ++ch) {  // fixed order: thread-count independent
@@ -480,6 +518,26 @@ class Simulation {
     stats_.contacts = contacts;
     stats_.max_overlap_ratio = worst;
     if (coincident > 0 || worst > c_.max_overlap_ratio) report_pair_failure();
+    if (side_error) std::rethrow_exception(side_error);
+    for (std::size_t c = 0; c < wall_cand_.size(); ++c)
+      add_side(wall_cand_[c].particle, wall_load_[c]);
+    for (std::size_t c = 0; c < punch_cand_.size(); ++c) add_side(punch_cand_[c], punch_load_[c]);
+    if (!finite) find_non_finite();  // the flag may be an overflow of fx + fy + tq alone
+    for (std::size_t c = 0; c < wall_cand_.size(); ++c) check_finite(wall_cand_[c].particle);
+    for (std::size_t c = 0; c < punch_cand_.size(); ++c) check_finite(punch_cand_[c]);
+  }
+
+  void check_finite(std::size_t k) const {
+    if (!std::isfinite(p_.fx[k]) || !std::isfinite(p_.fy[k]) || !std::isfinite(p_.torque[k])) {
+      std::ostringstream os;
+      os << "runaway at step " << steps_ + 1 << " (t = " << eval_time_ << "): particle id "
+         << p_.id[k] << " has a non-finite force (" << p_.fx[k] << ", " << p_.fy[k]
+         << ") or torque " << p_.torque[k];
+      throw Error(os.str());
+    }
+  }
+  void find_non_finite() const {
+    for (std::size_t k = 0; k < p_.size(); ++k) check_finite(k);
   }
 
   // The first failing pair in list order, through the reference kernels, named in the error.
@@ -553,44 +611,6 @@ class Simulation {
     }
     punch_force_ = -on_particles;
     pending_.work_punch = on_particles.dot(punch_->velocity) * c_.dt;
-  }
-
-  template <bool Damped>
-  void gather() {
-    const std::size_t n = p_.size();
-    const double* load = pair_load_.data();
-    const std::uint32_t* entry = inc_entry_.data();
-    const std::uint32_t* offset = inc_offset_.data();
-#pragma omp parallel for schedule(static)
-    for (std::size_t k = 0; k < n; ++k) {
-      double fx = weight_x_[k], fy = weight_y_[k], tq = 0;
-      for (std::uint32_t e = offset[k]; e < offset[k + 1]; ++e) {
-        // code = 2 pair + side (0: i, 1: j). j takes minus the force (an exact negation, so the
-        // sum is bitwise that of subtracting) and the slot's second torque.
-        const std::uint32_t code = entry[e], side = code & 1u;
-        const double* l = load + pair_load_stride * (code >> 1);
-        const double sign = side ? -1.0 : 1.0;
-        fx += sign * l[0];
-        fy += sign * l[1];
-        tq += l[2 + side];
-      }
-      p_.fx[k] = fx;
-      p_.fy[k] = fy;
-      p_.torque[k] = tq;
-    }
-    for (std::size_t c = 0; c < wall_cand_.size(); ++c)
-      add_side(wall_cand_[c].particle, wall_load_[c]);
-    for (std::size_t c = 0; c < punch_cand_.size(); ++c) add_side(punch_cand_[c], punch_load_[c]);
-    if constexpr (Damped) damp();
-    for (std::size_t k = 0; k < n; ++k) {
-      if (!std::isfinite(p_.fx[k]) || !std::isfinite(p_.fy[k]) || !std::isfinite(p_.torque[k])) {
-        std::ostringstream os;
-        os << "runaway at step " << steps_ + 1 << " (t = " << eval_time_ << "): particle id "
-           << p_.id[k] << " has a non-finite force (" << p_.fx[k] << ", " << p_.fy[k]
-           << ") or torque " << p_.torque[k];
-        throw Error(os.str());
-      }
-    }
   }
 
   void add_side(std::size_t k, const SideLoad& l) noexcept {

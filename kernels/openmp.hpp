@@ -1,0 +1,11 @@
+// vdem — OpenMP pragmas in headers that must also build without OpenMP. VDEM_PRAGMA(omp ...) is
+// the pragma when the compiler honours OpenMP (-fopenmp, or -fopenmp-simd, which vdem's own
+// targets add and under which GCC ignores the non-simd constructs silently); otherwise it is
+// nothing, so a consumer compiling with -Wall -Werror and no OpenMP gets serial loops, no warning.
+#pragma once
+
+#if defined(_OPENMP) || defined(VDEM_OPENMP_SIMD)
+#define VDEM_PRAGMA(x) _Pragma(#x)
+#else
+#define VDEM_PRAGMA(x)
+#endif
