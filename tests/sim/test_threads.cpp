@@ -1,0 +1,127 @@
+// Thread-count independence of the composed time step on a bed large enough for every parallel
+// path: 4,800 disks give ~13 pair chunks (dynamically shared), 14,400 DOFs (parallel kicks and
+// drifts, >= integrators::parallel_dofs), walls and a punch (their loop beside the pair chunks)
+// and list rebuilds. The same steps on 1, 2 and 3 threads must give bitwise the same state:
+// every sum has a fixed order (pair slots gathered in pair order, chunked reductions).
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "contact/model.hpp"
+#include "integrators/block_ops.hpp"
+#include "integrators/velocity_verlet.hpp"
+#include "sim/simulation.hpp"
+
+namespace vdem {
+namespace {
+
+using Sim = Simulation<PaperModel, NoRollingModel>;
+
+// A jittered hexagonal bed of 80 x 60 disks (R ~ 0.05, 2 % overlaps), random small velocities,
+// under gravity, on three walls, with a punch pressing on its top.
+Sim make_bed(double damping) {
+  constexpr int nx = 80, ny = 60;
+  const double a = 0.098;  // lattice spacing: neighbours overlap by up to ~3 % of R
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1, 1);
+  Particles p;
+  p.resize(std::size_t(nx * ny));
+  std::size_t k = 0;
+  for (int row = 0; row < ny; ++row)
+    for (int col = 0; col < nx; ++col, ++k) {
+      p.radius[k] = 0.05 * (1 + 0.01 * u(rng));
+      p.x[k] = 0.06 + a * (col + 0.5 * (row % 2)) + 0.002 * u(rng);
+      p.y[k] = 0.06 + a * std::sqrt(3.0) / 2 * row + 0.002 * u(rng);
+      p.vx[k] = 0.05 * u(rng);
+      p.vy[k] = 0.05 * u(rng);
+      p.omega[k] = 1.0 * u(rng);
+      const double m = 0.2476 * M_PI * p.radius[k] * p.radius[k];
+      p.mass[k] = m;
+      p.inv_mass[k] = 1 / m;
+      p.inv_inertia[k] = 1 / (0.5 * m * p.radius[k] * p.radius[k]);
+      p.id[k] = std::uint32_t(k);
+    }
+  Sim::Config c;
+  c.pair = {{3000, 10}, {3000, 0.1}, {50, 0.1, 1, 0}};
+  c.wall = {{3000, 10}, {3000, 0.1}, {}};
+  c.punch = {{3000, 10}, {3000, 0.0}, {}};
+  c.gravity = {0, -386.4};
+  c.dt = 1.843e-5;
+  c.skin = 0.02;
+  c.domain = {0, 0, 8.2, 8};
+  c.local_damping = damping;
+  c.max_overlap_ratio = 0.9;
+  std::vector<HalfPlane> walls = {{{0, 0}, {0, 1}, Vec2::Zero()},
+                                  {{0, 0}, {1, 0}, Vec2::Zero()},
+                                  {{8.1, 0}, {-1, 0}, Vec2::Zero()}};
+  PunchBody punch;
+  punch.width = 1.0;
+  punch.height = 1.0;
+  punch.centre_x = 4.0;
+  punch.velocity = {0, -5.0};  // fast, so that it reaches the bed within the test
+  punch.bottom0 = touching_bottom(p, punch.centre_x, punch.width);
+  return Sim(std::move(p), std::move(walls), punch, c);
+}
+
+struct Outcome {
+  Particles p;
+  double load = 0;
+  EnergyLedger ledger;
+  StepStats stats;
+};
+
+Outcome run(int threads, double damping, int steps) {
+  omp_set_num_threads(threads);
+  Sim sim = make_bed(damping);
+  VelocityVerlet vv;
+  vv.initialize(sim, 0);
+  const double dt = sim.config().dt;
+  for (int s = 0; s < steps; ++s) vv.step(sim, s * dt, dt);
+  omp_set_num_threads(1);
+  return {sim.particles(), sim.punch_load(), sim.ledger(), sim.stats()};
+}
+
+void expect_bitwise_equal(const Outcome& a, const Outcome& b) {
+  EXPECT_EQ(a.p.x, b.p.x);
+  EXPECT_EQ(a.p.y, b.p.y);
+  EXPECT_EQ(a.p.angle, b.p.angle);
+  EXPECT_EQ(a.p.vx, b.p.vx);
+  EXPECT_EQ(a.p.vy, b.p.vy);
+  EXPECT_EQ(a.p.omega, b.p.omega);
+  EXPECT_EQ(a.p.fx, b.p.fx);
+  EXPECT_EQ(a.p.fy, b.p.fy);
+  EXPECT_EQ(a.p.torque, b.p.torque);
+  EXPECT_EQ(a.load, b.load);
+  EXPECT_EQ(a.ledger.dissipated.normal, b.ledger.dissipated.normal);
+  EXPECT_EQ(a.ledger.dissipated.sliding, b.ledger.dissipated.sliding);
+  EXPECT_EQ(a.ledger.dissipated.rolling, b.ledger.dissipated.rolling);
+  EXPECT_EQ(a.ledger.damping, b.ledger.damping);
+  EXPECT_EQ(a.ledger.work_punch, b.ledger.work_punch);
+  EXPECT_EQ(a.ledger.stored.total(), b.ledger.stored.total());
+}
+
+TEST(Threads, BedOfThousandsBitwiseEqualOnOneTwoAndThreeThreads) {
+  constexpr int steps = 400;
+  const Outcome one = run(1, 0, steps);
+  // The bed exercises what the test is for: several pair chunks, parallel kicks, rebuilds, the
+  // punch in contact.
+  ASSERT_GT(one.stats.pairs, 8u * 1024u);
+  ASSERT_GE(3 * one.p.size(), integrators::parallel_dofs);
+  ASSERT_GE(one.stats.rebuilds, 2u);
+  ASSERT_GT(one.load, 0.0);
+  expect_bitwise_equal(one, run(2, 0, steps));
+  expect_bitwise_equal(one, run(3, 0, steps));
+}
+
+TEST(Threads, DampedDepositionStepBitwiseEqualOnOneAndTwoThreads) {
+  constexpr int steps = 200;
+  const Outcome one = run(1, 0.7, steps);
+  ASSERT_GT(one.ledger.damping, 0.0);
+  expect_bitwise_equal(one, run(2, 0.7, steps));
+}
+
+}  // namespace
+}  // namespace vdem
