@@ -13,9 +13,10 @@
 //   torque on i = -a_i f_s + couple,   torque on j = -a_j f_s - couple,
 // because r_i x (f_n n + f_s t) = -a_i f_s and r_j x (...) = a_j f_s for unit n.
 //
-// Slot layout, 4 doubles per pair: force on i (x, y), torque on i, torque on j; j receives minus
-// the force. A pair that does not touch writes zeros and a fresh history, and books the energy its
-// springs held as dissipated (its history is lost, as Simulation::release did).
+// Slots (PairLoads, one entry per pair in each array): force on i (x, y), torque on i, torque on
+// j; j receives minus the force. A pair that does not touch writes zeros and a fresh history, and
+// books the energy its springs held as dissipated (its history is lost, as Simulation::release
+// did).
 #pragma once
 
 #include <algorithm>
@@ -47,7 +48,13 @@ struct PairBatchSummary {
   double worst_overlap_ratio = 0;  // largest overlap / smaller radius among touching pairs
 };
 
-inline constexpr std::size_t pair_load_stride = 4;  // doubles per pair slot
+// Each pair's load, structure of arrays indexed by pair.
+struct PairLoads {
+  double* fx;        // [F] force on i, x
+  double* fy;        // [F] force on i, y
+  double* torque_i;  // [F L]
+  double* torque_j;  // [F L]
+};
 
 namespace detail {
 
@@ -82,8 +89,12 @@ template <class Model>
 inline void evaluate_pair_block(const typename Model::Coefficients& c, double dt,
                                 const PairBlock& __restrict b, std::size_t n,
                                 const typename Model::History* __restrict h,
-                                typename Model::History* __restrict next, double* __restrict load,
+                                typename Model::History* __restrict next, const PairLoads& load,
                                 PairBatchSummary& sum) noexcept {
+  double* __restrict lfx = load.fx;
+  double* __restrict lfy = load.fy;
+  double* __restrict lti = load.torque_i;
+  double* __restrict ltj = load.torque_j;
   double loss_n = 0, loss_s = 0, loss_r = 0, worst = 0;
   std::size_t contacts = 0, coincident = 0;
   VDEM_PRAGMA(omp simd reduction(+ : loss_n, loss_s, loss_r, contacts, coincident)
@@ -127,10 +138,10 @@ inline void evaluate_pair_block(const typename Model::Coefficients& c, double dt
       ti += rr.torque;
       tj -= rr.torque;
     }
-    load[4 * m + 0] = touch ? fn * nx - fs * ny : 0.0;
-    load[4 * m + 1] = touch ? fn * ny + fs * nx : 0.0;
-    load[4 * m + 2] = touch ? ti : 0.0;
-    load[4 * m + 3] = touch ? tj : 0.0;
+    lfx[m] = touch ? fn * nx - fs * ny : 0.0;
+    lfy[m] = touch ? fn * ny + fs * nx : 0.0;
+    lti[m] = touch ? ti : 0.0;
+    ltj[m] = touch ? tj : 0.0;
     loss_n += touch ? nr.dissipated : 0.0;
     loss_s += touch ? s_loss : s_release;
     loss_r += touch ? r_loss : r_release;
@@ -146,24 +157,22 @@ inline void evaluate_pair_block(const typename Model::Coefficients& c, double dt
 
 }  // namespace detail
 
-// Evaluate pairs[begin, end): loads into load[4k .. 4k+3], the step's histories into next[k].
+// Evaluate pairs[begin, end): loads into slot k of `load`, the step's histories into next[k].
 // Pure in the history (h is read, next written); a contact with coincident centres writes
 // non-finite loads and is counted in `coincident` for the caller to report. The result depends on
 // begin and end only through the blocks of detail::pair_block pairs summed in order.
 template <class Model>
-[[nodiscard]] inline PairBatchSummary evaluate_pairs(const typename Model::Coefficients& c,
-                                                     double dt, const PairParticles& p,
-                                                     const PairIndex* pairs,
-                                                     const typename Model::History* h,
-                                                     typename Model::History* next, double* load,
-                                                     std::size_t begin, std::size_t end) noexcept {
+[[nodiscard]] inline PairBatchSummary evaluate_pairs(
+    const typename Model::Coefficients& c, double dt, const PairParticles& p,
+    const PairIndex* pairs, const typename Model::History* h, typename Model::History* next,
+    const PairLoads& load, std::size_t begin, std::size_t end) noexcept {
   PairBatchSummary sum;
   detail::PairBlock block;
   for (std::size_t base = begin; base < end; base += detail::pair_block) {
     const std::size_t n = std::min(detail::pair_block, end - base);
     detail::load_pair_block(p, pairs + base, n, block);
-    detail::evaluate_pair_block<Model>(c, dt, block, n, h + base, next + base,
-                                       load + pair_load_stride * base, sum);
+    const PairLoads at{load.fx + base, load.fy + base, load.torque_i + base, load.torque_j + base};
+    detail::evaluate_pair_block<Model>(c, dt, block, n, h + base, next + base, at, sum);
   }
   return sum;
 }

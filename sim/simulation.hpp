@@ -368,17 +368,24 @@ class Simulation {
     pair_history_ = std::move(carried);
     pair_next_.assign(pairs.size(), {});
     old_pairs_.assign(pairs.begin(), pairs.end());
-    pair_load_.assign(pairs.size() * pair_load_stride, 0.0);
-    // Incidence lists: each particle's pairs in increasing pair index (the gather order).
+    for (auto* a : {&load_fx_, &load_fy_, &load_ti_, &load_tj_}) a->assign(pairs.size(), 0.0);
+    // Gather lists. The list is sorted by (i, j), so for particle k the pairs where it is j
+    // (i < k) all precede those where it is i, and the latter are contiguous: summing j-side then
+    // i-side is summing in pair order.
     const std::size_t n = p_.size();
-    inc_offset_.assign(n + 1, 0);
-    for (const PairIndex& q : pairs) ++inc_offset_[q.i + 1], ++inc_offset_[q.j + 1];
-    for (std::size_t k = 0; k < n; ++k) inc_offset_[k + 1] += inc_offset_[k];
-    inc_entry_.resize(2 * pairs.size());
-    std::vector<std::uint32_t> fill(inc_offset_.begin(), inc_offset_.end() - 1);
+    j_offset_.assign(n + 1, 0);
+    i_first_.assign(n + 1, 0);
+    for (const PairIndex& q : pairs) ++j_offset_[q.j + 1], ++i_first_[q.i + 1];
+    for (std::size_t k = 0; k < n; ++k) {
+      j_offset_[k + 1] += j_offset_[k];
+      i_first_[k + 1] += i_first_[k];
+    }
+    j_pair_.resize(pairs.size());
+    std::vector<std::uint32_t> fill(j_offset_.begin(), j_offset_.end() - 1);
     for (std::size_t k = 0; k < pairs.size(); ++k) {
-      inc_entry_[fill[pairs[k].i]++] = std::uint32_t(2 * k);
-      inc_entry_[fill[pairs[k].j]++] = std::uint32_t(2 * k + 1);
+      if (k > 0 && !(pairs[k - 1] < pairs[k]))
+        throw Error("internal: the neighbour list is not sorted by (i, j)");
+      j_pair_[fill[pairs[k].j]++] = std::uint32_t(k);
     }
     // Walls: particles within R + skin of a wall line are candidates; history keyed by
     // (particle, wall) follows them.
@@ -462,10 +469,15 @@ class Simulation {
     const PairIndex* pp = pairs.data();
     const auto* h = pair_history_.data();
     auto* next = pair_next_.data();
-    double* load = pair_load_.data();
+    const PairLoads load{load_fx_.data(), load_fy_.data(), load_ti_.data(), load_tj_.data()};
     PairBatchSummary* summary = chunk_summary_.data();
-    const std::uint32_t* entry = inc_entry_.data();
-    const std::uint32_t* offset = inc_offset_.data();
+    const std::uint32_t* j_offset = j_offset_.data();
+    const std::uint32_t* j_pair = j_pair_.data();
+    const std::uint32_t* i_first = i_first_.data();
+    const double* lfx = load.fx;
+    const double* lfy = load.fy;
+    const double* lti = load.torque_i;
+    const double* ltj = load.torque_j;
     double* fx_out = p_.fx.data();
     double* fy_out = p_.fy.data();
     double* tq_out = p_.torque.data();
@@ -491,15 +503,19 @@ class Simulation {
 #pragma omp for schedule(static) reduction(&& : finite)
       for (std::size_t k = 0; k < n; ++k) {
         double fx = wx[k], fy = wy[k], tq = 0;
-        for (std::uint32_t e = offset[k]; e < offset[k + 1]; ++e) {
-          // code = 2 pair + side (0: i, 1: j). j takes minus the force (an exact negation, so
-          // the sum is bitwise that of subtracting) and the slot's second torque.
-          const std::uint32_t code = entry[e], side = code & 1u;
-          const double* l = load + pair_load_stride * (code >> 1);
-          const double sign = side ? -1.0 : 1.0;
-          fx += sign * l[0];
-          fy += sign * l[1];
-          tq += l[2 + side];
+        // In pair order: the pairs where k is j (their i < k: listed first), then those where k
+        // is i (contiguous in the list). j takes minus the force, an exact negation, and its
+        // own torque.
+        for (std::uint32_t e = j_offset[k]; e < j_offset[k + 1]; ++e) {
+          const std::uint32_t q = j_pair[e];
+          fx -= lfx[q];
+          fy -= lfy[q];
+          tq += ltj[q];
+        }
+        for (std::uint32_t q = i_first[k]; q < i_first[k + 1]; ++q) {
+          fx += lfx[q];
+          fy += lfy[q];
+          tq += lti[q];
         }
         fx_out[k] = fx;
         fy_out[k] = fy;
@@ -688,8 +704,10 @@ class Simulation {
   std::vector<std::uint32_t> identity_;
   HistoryCarryScratch carry_scratch_;
   std::vector<typename PairModel::History> pair_history_, pair_next_;
-  std::vector<double> pair_load_;  // per pair: fx, fy on i; torque on i; torque on j
-  std::vector<std::uint32_t> inc_offset_, inc_entry_;
+  std::vector<double> load_fx_, load_fy_, load_ti_, load_tj_;  // per pair: PairLoads
+  // Gather order: particle k's pairs as j are j_pair_[j_offset_[k] .. j_offset_[k+1]) (increasing),
+  // its pairs as i are the pair indices [i_first_[k], i_first_[k+1]) (pairs are sorted by i).
+  std::vector<std::uint32_t> j_offset_, j_pair_, i_first_;
 
   std::vector<WallCandidate> wall_cand_;
   std::vector<typename WallModel::History> wall_history_, wall_next_;
@@ -723,7 +741,7 @@ auto Simulation<PairModel, WallModel>::contact_records() const -> std::vector<Co
   };
   visit_touching(
       [&](std::size_t k, const ContactKinematics& g) {
-        record(pairs[k].i, pairs[k].j, {pair_load_[4 * k], pair_load_[4 * k + 1]}, g);
+        record(pairs[k].i, pairs[k].j, {load_fx_[k], load_fy_[k]}, g);
       },
       [&](std::size_t c, const ContactKinematics& g) {
         record(wall_cand_[c].particle, -1 - std::int64_t(wall_cand_[c].wall),

@@ -99,10 +99,10 @@ void check_against_composition() {
     const double reach = s.radius[s.pairs[k].i] + s.radius[s.pairs[k].j];
     h[k] = history_of<Model>(random_history(paper, uniform(1e-4, 0.2) * reach));
   }
-  std::vector<double> load(pair_load_stride * n_pairs, -1.0);
-  const PairBatchSummary got =
-      evaluate_pairs<Model>(Model::prepare(prm), dt, s.view(), s.pairs.data(), h.data(),
-                            next.data(), load.data(), 0, n_pairs);
+  std::vector<double> slots(4 * n_pairs, -1.0);
+  const PairLoads load{&slots[0], &slots[n_pairs], &slots[2 * n_pairs], &slots[3 * n_pairs]};
+  const PairBatchSummary got = evaluate_pairs<Model>(
+      Model::prepare(prm), dt, s.view(), s.pairs.data(), h.data(), next.data(), load, 0, n_pairs);
   Dissipation want;
   double loss_tol = 0;
   std::size_t contacts = 0;
@@ -110,7 +110,7 @@ void check_against_composition() {
   for (std::size_t k = 0; k < n_pairs; ++k) {
     const PairIndex q = s.pairs[k];
     const auto g = disk_disk(s.disk(q.i), s.disk(q.j));
-    const double* l = &load[pair_load_stride * k];
+    const double l[4] = {load.fx[k], load.fy[k], load.torque_i[k], load.torque_j[k]};
     if (!g.in_contact()) {
       RC_ASSERT(l[0] == 0.0 && l[1] == 0.0 && l[2] == 0.0 && l[3] == 0.0);
       RC_ASSERT(next[k].normal.max_overlap == 0.0);
@@ -178,12 +178,13 @@ TEST(PairBatch, EvaluatesOnlyItsRange) {
   s.pairs = {{0, 1}, {1, 2}, {2, 3}};
   const auto c = PaperModel::prepare({{1e3, 2}, {1e3, 0.5}, {10, 0.1, 1, 0}});
   std::vector<PaperModel::History> h(3), next(3, {{7}, {7}, {7}});
-  std::vector<double> load(12, 7.0);
+  std::vector<double> slots(12, 7.0);  // 3 pairs: fx[0..2], fy[3..5], torque_i, torque_j
+  const PairLoads load{&slots[0], &slots[3], &slots[6], &slots[9]};
   const auto sum = evaluate_pairs<PaperModel>(c, 1e-4, s.view(), s.pairs.data(), h.data(),
-                                              next.data(), load.data(), 1, 2);
+                                              next.data(), load, 1, 2);
   EXPECT_EQ(sum.contacts, 1u);
-  EXPECT_NEAR(load[4], -1e3 * 0.1, 1e-12);  // K1 overlap, pushing i = 1 towards -x
-  for (int k : {0, 1, 2, 3, 8, 9, 10, 11}) EXPECT_EQ(load[std::size_t(k)], 7.0) << k;
+  EXPECT_NEAR(load.fx[1], -1e3 * 0.1, 1e-12);  // K1 overlap, pushing i = 1 towards -x
+  for (int k : {0, 2, 3, 5, 6, 8, 9, 11}) EXPECT_EQ(slots[std::size_t(k)], 7.0) << k;
   EXPECT_EQ(next[0].normal.max_overlap, 7.0);
   EXPECT_EQ(next[2].normal.max_overlap, 7.0);
   EXPECT_NEAR(next[1].normal.max_overlap, 0.1, 1e-15);
@@ -194,9 +195,10 @@ TEST(PairBatch, CountsCoincidentCentres) {
   Scene s{{1, 1}, {2, 2}, {0, 0}, {0, 0}, {0, 0}, {0.5, 0.5}, {{0, 1}}};
   const auto c = NoRollingModel::prepare({{1e3, 2}, {1e3, 0.5}, {}});
   std::vector<NoRollingModel::History> h(1), next(1);
-  std::vector<double> load(4);
+  std::vector<double> slots(4);
+  const PairLoads load{&slots[0], &slots[1], &slots[2], &slots[3]};
   const auto sum = evaluate_pairs<NoRollingModel>(c, 1e-4, s.view(), s.pairs.data(), h.data(),
-                                                  next.data(), load.data(), 0, 1);
+                                                  next.data(), load, 0, 1);
   EXPECT_EQ(sum.coincident, 1u);
   EXPECT_EQ(sum.contacts, 1u);
 }
