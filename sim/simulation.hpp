@@ -26,6 +26,7 @@
 #include "contact/model.hpp"
 #include "contact/pair_batch.hpp"
 #include "error.hpp"
+#include "integrators/block_ops.hpp"
 #include "integrators/system.hpp"
 #include "kernels/geometry.hpp"
 #include "kernels/neighbor_grid.hpp"
@@ -637,20 +638,34 @@ class Simulation {
 
   // Cundall's local non-viscous damping (deposition only): each DOF's force is reduced by
   // alpha |F| in the direction opposing its velocity. The removed power is booked as `damping`.
-  void damp() noexcept {
+  // In parallel over fixed blocks of particles, the removed power summed block by block in order
+  // (thread-count independent).
+  void damp() {
     const double a = c_.local_damping;
-    double removed = 0;
-    auto one = [a, &removed](double& f, double v) {
-      const double d = a * std::abs(f) * (v > 0 ? 1.0 : (v < 0 ? -1.0 : 0.0));
+    const std::size_t n = p_.size(), nblocks = (n + chunk - 1) / chunk;
+    damp_removed_.assign(nblocks, 0.0);
+    double* __restrict fx = p_.fx.data();
+    double* __restrict fy = p_.fy.data();
+    double* __restrict tq = p_.torque.data();
+    const double* vx = p_.vx.data();
+    const double* vy = p_.vy.data();
+    const double* w = p_.omega.data();
+    double* removed = damp_removed_.data();
+    auto one = [a](double& f, double v) {
+      const double d = a * std::abs(f) * double((v > 0) - (v < 0));
       f -= d;
-      removed += d * v;
+      return d * v;
     };
-    for (std::size_t k = 0; k < p_.size(); ++k) {
-      one(p_.fx[k], p_.vx[k]);
-      one(p_.fy[k], p_.vy[k]);
-      one(p_.torque[k], p_.omega[k]);
+#pragma omp parallel for schedule(static) if (n >= integrators::parallel_dofs / 3)
+    for (std::size_t b = 0; b < nblocks; ++b) {
+      double sum = 0;
+      for (std::size_t k = b * chunk; k < std::min(n, (b + 1) * chunk); ++k)
+        sum += one(fx[k], vx[k]) + one(fy[k], vy[k]) + one(tq[k], w[k]);
+      removed[b] = sum;
     }
-    pending_.damping = removed * c_.dt;
+    double total = 0;
+    for (std::size_t b = 0; b < nblocks; ++b) total += removed[b];
+    pending_.damping = total * c_.dt;
   }
 
   // Visit every contact touching at the current positions, each with its slot in its list and
@@ -719,6 +734,7 @@ class Simulation {
   typename PairModel::Coefficients pair_coeff_;
   typename WallModel::Coefficients wall_coeff_, punch_coeff_;
   std::vector<PairBatchSummary> chunk_summary_;
+  std::vector<double> damp_removed_;
 
   Pending pending_;
   EnergyLedger ledger_;
