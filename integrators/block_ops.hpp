@@ -25,12 +25,18 @@ inline void kick(const DofBlock& b, double h) noexcept {
   for (std::size_t i = 0; i < b.n; ++i) v[i] += h * w[i] * f[i];
 }
 
-// q <- q + h * v   (h [T])
-inline void drift(const DofBlock& b, double h) noexcept {
+// v <- v + h * force / m, then q <- q + dt * v: kick then drift in one pass, element by element
+// exactly as kick() followed by drift().
+inline void kick_drift(const DofBlock& b, double h, double dt) noexcept {
   double* __restrict q = b.q;
-  const double* __restrict v = b.v;
+  double* __restrict v = b.v;
+  const double* __restrict w = b.inv_mass;
+  const double* __restrict f = b.force;
   VDEM_PRAGMA(omp for simd schedule(static) nowait)
-  for (std::size_t i = 0; i < b.n; ++i) q[i] += h * v[i];
+  for (std::size_t i = 0; i < b.n; ++i) {
+    v[i] += h * w[i] * f[i];
+    q[i] += dt * v[i];
+  }
 }
 
 // Systems this large update their blocks with all threads: one parallel region per call.
@@ -51,11 +57,11 @@ void kick_all(S& s, double h) noexcept {
 }
 
 template <class S>
-void drift_all(S& s, double h) noexcept {
+void kick_drift_all(S& s, double h, double dt) noexcept {
   const auto& blocks = s.dof_blocks();
   const std::span<const DofBlock> bs(blocks);
   VDEM_PRAGMA(omp parallel if (total_dofs(bs) >= parallel_dofs))
-  for (const DofBlock& b : bs) drift(b, h);
+  for (const DofBlock& b : bs) kick_drift(b, h, dt);
 }
 
 }  // namespace vdem::integrators

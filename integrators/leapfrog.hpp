@@ -30,8 +30,7 @@ struct Leapfrog {
 
   template <MechanicalSystem S>
   void step(S& s, double t, double dt) {
-    integrators::kick_all(s, 0.5 * (previous_dt_ + dt));
-    integrators::drift_all(s, dt);
+    integrators::kick_drift_all(s, 0.5 * (previous_dt_ + dt), dt);
     s.compute_forces(t + dt);
     s.commit();
     previous_dt_ = dt;

@@ -25,8 +25,7 @@ struct SymplecticEuler {
 
   template <MechanicalSystem S>
   void step(S& s, double t, double dt) {
-    integrators::kick_all(s, dt);
-    integrators::drift_all(s, dt);
+    integrators::kick_drift_all(s, dt, dt);
     s.compute_forces(t + dt);
     s.commit();
   }

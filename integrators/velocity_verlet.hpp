@@ -26,8 +26,7 @@ struct VelocityVerlet {
 
   template <MechanicalSystem S>
   void step(S& s, double t, double dt) {
-    integrators::kick_all(s, 0.5 * dt);
-    integrators::drift_all(s, dt);
+    integrators::kick_drift_all(s, 0.5 * dt, dt);
     s.compute_forces(t + dt);
     s.commit();
     integrators::kick_all(s, 0.5 * dt);
