@@ -455,9 +455,10 @@ class Simulation {
       d.rolling += Model::RollingLaw::stored_energy(prm.rolling, h.rolling, r_eff);
   }
 
-  // One parallel region per evaluation: the pair chunks (static schedule), with the walls and the
-  // punch on one thread alongside them, then the per-particle gather. Side loads are added after
-  // the region, serially, in candidate order. An exception inside the region is carried out of it.
+  // One parallel region per evaluation: the pair chunks (shared dynamically; each chunk's result
+  // has its own slot), with the walls and the punch on one thread alongside them, then the
+  // per-particle gather (static). Side loads are added after the region, serially, in candidate
+  // order. An exception inside the region is carried out of it.
   void evaluate_contacts(double t) {
     const auto pairs = nb_.pairs();
     const std::size_t np = pairs.size(), n = p_.size();
