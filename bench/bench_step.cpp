@@ -35,7 +35,6 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <limits>
 #include <map>
 #include <memory>
 #include <optional>
@@ -45,6 +44,7 @@
 
 #include "contact/model.hpp"
 #include "integrators/velocity_verlet.hpp"
+#include "sim/build.hpp"
 #include "sim/h5io.hpp"
 #include "sim/particles.hpp"
 #include "sim/run.hpp"
@@ -85,65 +85,6 @@ const std::string& packing_file() {
   return path;
 }
 
-void set_disk_masses(vdem::Particles& p, const vdem::Scene& s) {
-  const double rho = vdem::mass_density(s);  // the scenes here use the disk mass model
-  for (std::size_t k = 0; k < p.size(); ++k) {
-    const double r = p.radius[k];
-    const double m = rho * M_PI * r * r * s.thickness;
-    p.mass[k] = m;
-    p.inv_mass[k] = 1 / m;
-    p.inv_inertia[k] = 1 / (0.5 * m * r * r);
-  }
-}
-
-const vdem::Particles& settled_particles() {
-  static const vdem::Particles p = [] {
-    const vdem::h5::Packing pk = vdem::h5::read_packing(packing_file());
-    vdem::Particles q;
-    q.resize(pk.x.size());
-    for (std::size_t k = 0; k < q.size(); ++k) {
-      q.x[k] = pk.x[k];
-      q.y[k] = pk.y[k];
-      q.radius[k] = pk.radius[k];
-      q.id[k] = std::uint32_t(pk.id[k]);
-      if (!pk.vx.empty()) q.vx[k] = pk.vx[k], q.vy[k] = pk.vy[k];
-      if (!pk.omega.empty()) q.omega[k] = pk.omega[k];
-    }
-    return q;
-  }();
-  return p;
-}
-
-template <class Model>
-typename Model::Params params_for(const vdem::ContactLaw& l) {
-  typename Model::Params p{};
-  p.normal = {l.k_normal, l.unload_ratio};
-  if constexpr (Model::has_tangential) p.tangential = {l.k_tangential, l.friction};
-  if constexpr (Model::has_rolling)
-    p.rolling = {l.k_rolling, l.rolling_friction, l.rolling_lever_scale, l.rolling_lever_fixed};
-  return p;
-}
-
-double mean_radius(const vdem::Particles& p) {
-  double s = 0;
-  for (double r : p.radius) s += r;
-  return p.size() ? s / double(p.size()) : 1;
-}
-
-// Bottom-face height at which a punch of this width centred at centre_x touches the highest disk
-// under it (by its face or a corner), as vdem run places it. Local so the benchmark builds whatever
-// header the simulation layer keeps this in.
-double punch_touching_bottom(const vdem::Particles& p, double centre_x, double width) {
-  double bottom = -std::numeric_limits<double>::infinity();
-  const double l = centre_x - width / 2, r = centre_x + width / 2;
-  for (std::size_t k = 0; k < p.size(); ++k) {
-    const double gap = std::max({l - p.x[k], p.x[k] - r, 0.0});  // [in] horizontal distance
-    if (gap < p.radius[k])
-      bottom = std::max(bottom, p.y[k] + std::sqrt(p.radius[k] * p.radius[k] - gap * gap));
-  }
-  return bottom;
-}
-
 template <class PM>
 using PunchSim = vdem::Simulation<PM, vdem::NoRollingModel>;
 
@@ -156,36 +97,14 @@ std::unique_ptr<PunchSim<PM>> punch_simulation(const char* case_file) {
   if (it == scenes.end())
     it = scenes.emplace(case_file, vdem::load_scene(scene_path(case_file))).first;
   const vdem::Scene& s = it->second;
-  vdem::Particles p = settled_particles();
-  set_disk_masses(p, s);
-  typename PunchSim<PM>::Config c;
-  c.pair = params_for<PM>(s.particle_particle);
-  c.wall = params_for<vdem::NoRollingModel>(s.particle_wall);
-  c.punch = params_for<vdem::NoRollingModel>(s.particle_punch);
-  c.gravity = {s.gravity[0], s.gravity[1]};
-  c.dt = s.dt;
-  c.skin = s.skin > 0 ? s.skin : 0.4 * mean_radius(p);
-  c.domain = vdem::Box{s.domain[0], s.domain[1], s.domain[2], s.domain[3]};
-  c.max_overlap_ratio = s.max_overlap_fraction;
-  std::vector<vdem::HalfPlane> walls;
-  for (const vdem::Wall& w : s.walls)
-    walls.push_back({{w.point[0], w.point[1]}, {w.normal[0], w.normal[1]}, vdem::Vec2::Zero()});
-  vdem::PunchBody b;
-  b.width = s.punch->width;
-  b.height = s.punch->height;
-  b.centre_x = s.punch->centre_x;
-  b.velocity = {s.punch->velocity[0], s.punch->velocity[1]};
-  b.bottom0 = punch_touching_bottom(p, b.centre_x, b.width);
-  auto sim = std::make_unique<PunchSim<PM>>(std::move(p), std::move(walls), b, c);
-  // As vdem run: build the lists, restore the packing's contact history, forces from it.
+  vdem::RunOptions o;
+  o.packing = packing_file();
+  auto sim = std::make_unique<PunchSim<PM>>(
+      vdem::build_simulation<PM, vdem::NoRollingModel>(s, vdem::scene_particles(s, o)));
   static const std::vector<vdem::ContactHistoryRecord> history =
       vdem::packing_history(packing_file());
-  vdem::VelocityVerlet().initialize(*sim, 0.0);
-  if (!history.empty()) {
-    sim->import_history(history);
-    vdem::VelocityVerlet().initialize(*sim, 0.0);
-  }
-  sim->reset_ledger();
+  vdem::VelocityVerlet vv;
+  vdem::start_from_history(*sim, vv, history);
   return sim;
 }
 
@@ -277,16 +196,12 @@ std::unique_ptr<LatticeSim> lattice_simulation(std::size_t n) {
     p.id[k] = std::uint32_t(k);
   }
   vdem::Scene s = vdem::load_scene(scene_path("km-50.toml"));
-  set_disk_masses(p, s);
-  LatticeSim::Config c;
-  c.pair = params_for<vdem::PaperModel>(s.particle_particle);
-  c.wall = params_for<vdem::NoRollingModel>(s.particle_wall);
-  c.punch = c.wall;
+  vdem::set_masses(p, s);
+  auto c = vdem::make_config<vdem::PaperModel, vdem::NoRollingModel>(
+      s, s.particle_particle, s.particle_wall, s.particle_wall, s.dt, vdem::mean_radius(p));
   c.gravity = vdem::Vec2::Zero();
-  c.dt = s.dt;
-  c.skin = 0.4 * mean_radius(p);
+  c.skin = 0.4 * vdem::mean_radius(p);
   c.domain = vdem::Box{0, 0, a * (double(cols) + 2), dy * (double(rows) + 2)};
-  c.max_overlap_ratio = s.max_overlap_fraction;
   auto sim =
       std::make_unique<LatticeSim>(std::move(p), std::vector<vdem::HalfPlane>{}, std::nullopt, c);
   vdem::VelocityVerlet().initialize(*sim, 0.0);  // new contacts: no history

@@ -78,9 +78,7 @@ struct PunchAssemblyProblem {
     s.dt = dt;
     auto sim = build_simulation<PaperModel, NoRollingModel>(s, bed);
     Stepper st;
-    st.initialize(sim, 0.0);
-    sim.import_history(history);
-    st.initialize(sim, 0.0);
+    start_from_history(sim, st, history);
     Result r;
     const int every = n / samples;
     for (int k = 0; k < n; ++k) {

@@ -15,8 +15,8 @@
 //
 // Slots (PairLoads, one entry per pair in each array): force on i (x, y), torque on i, torque on
 // j; j receives minus the force. A pair that does not touch writes zeros and a fresh history, and
-// books the energy its springs held as dissipated (its history is lost, as Simulation::release
-// did).
+// books the energy its springs held as dissipated (its history is lost; Simulation::release does
+// the same for walls and the punch).
 #pragma once
 
 #include <algorithm>
@@ -110,8 +110,8 @@ inline void evaluate_pair_block(const typename Model::Coefficients& c, double dt
     const double nx = dx * inv, ny = dy * inv;
     const double overlap = reach - dist;
     const typename Model::History& old = h[m];
-    typename Model::History& fresh =
-        next[m];  // field by field: a struct local stops the vectoriser
+    // Written field by field: a History local copied at the end stops the vectoriser.
+    typename Model::History& fresh = next[m];
     const auto nr = Model::NormalLaw::evaluate(c.normal, old.normal, overlap);
     const double fn = nr.force;
     double fs = 0, ti = 0, tj = 0, s_loss = 0, s_release = 0, r_loss = 0, r_release = 0;
@@ -123,7 +123,7 @@ inline void evaluate_pair_block(const typename Model::Coefficients& c, double dt
       fs = tr.force;
       fresh.tangential.force = touch ? tr.next.force : 0.0;
       s_loss = tr.dissipated;
-      s_release = 0.5 * old.tangential.force * old.tangential.force * c.tangential.inv_k_tangential;
+      s_release = Model::TangentialLaw::stored_energy(c.tangential, old.tangential);
       ti = -ai * fs;
       tj = -aj * fs;
     }
@@ -133,8 +133,7 @@ inline void evaluate_pair_block(const typename Model::Coefficients& c, double dt
           Model::RollingLaw::evaluate(c.rolling, old.rolling, b.wi[m] - b.wj[m], fn, r_eff, dt);
       fresh.rolling.moment = touch ? rr.next.moment : 0.0;
       r_loss = rr.dissipated;
-      r_release = 0.5 * c.rolling.lever(r_eff) * old.rolling.moment * old.rolling.moment *
-                  c.rolling.inv_k_rolling;
+      r_release = Model::RollingLaw::stored_energy(c.rolling, old.rolling, r_eff);
       ti += rr.torque;
       tj -= rr.torque;
     }

@@ -73,9 +73,13 @@ struct RollingSpring {
     return evaluate(prepare(p), s, omega_rel, normal_force, r_eff, dt);
   }
 
+  [[nodiscard]] static constexpr double stored_energy(const Coefficients& k, State s,
+                                                      double r_eff) noexcept {
+    return 0.5 * k.lever(r_eff) * s.moment * s.moment * k.inv_k_rolling;
+  }
   [[nodiscard]] static constexpr double stored_energy(const Params& p, State s,
                                                       double r_eff) noexcept {
-    return 0.5 * p.lever(r_eff) * s.moment * s.moment / p.k_rolling;
+    return stored_energy(prepare(p), s, r_eff);
   }
 };
 

@@ -74,8 +74,11 @@ struct CoulombSpring {
     return evaluate(prepare(p), s, v_t, normal_force, dt);
   }
 
+  [[nodiscard]] static constexpr double stored_energy(const Coefficients& k, State s) noexcept {
+    return 0.5 * s.force * s.force * k.inv_k_tangential;
+  }
   [[nodiscard]] static constexpr double stored_energy(const Params& p, State s) noexcept {
-    return 0.5 * s.force * s.force / p.k_tangential;
+    return stored_energy(prepare(p), s);
   }
 };
 

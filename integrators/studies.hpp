@@ -353,4 +353,23 @@ template <int K>
   return std::log(spectral_radius(a));
 }
 
+// The same growth measured on the stepper itself: log growth per step of sqrt(q^2 + v^2) for
+// q'' = -q at h = omega dt, over steps 20000..40000 (the non-dominant roots' transients have died;
+// the peak over the last 200 steps of each window removes the oscillation within a period).
+template <class Stepper>
+[[nodiscard]] double measured_log_growth(double h) {
+  reference::LinearSystem s({1.0}, {0.0}, {1.0}, {1.0}, {0.0});
+  Stepper st;
+  st.initialize(s, 0);
+  const int n1 = 20000, n2 = 40000;
+  double e1 = 0, e2 = 0, t = 0;
+  for (int i = 0; i < n2; ++i, t += h) {
+    st.step(s, t, h);
+    const double e = s.q()[0] * s.q()[0] + s.v()[0] * s.v()[0];
+    if (i >= n1 - 200 && i < n1) e1 = std::max(e1, e);
+    if (i >= n2 - 200) e2 = std::max(e2, e);
+  }
+  return 0.5 * std::log(e2 / e1) / (n2 - n1);
+}
+
 }  // namespace vdem::studies

@@ -76,4 +76,18 @@ template <class PM, class WM>
   return Simulation<PM, WM>(std::move(p), make_walls(s), punch, cfg);
 }
 
+// Start as `vdem run` does: the first evaluation builds the contact lists, the packing's history
+// (by particle identity) is placed on them and the forces are evaluated again from it; the energy
+// ledger starts here.
+template <class Sim, class Stepper>
+void start_from_history(Sim& sim, Stepper& stepper,
+                        const std::vector<ContactHistoryRecord>& history) {
+  stepper.initialize(sim, 0.0);
+  if (!history.empty()) {
+    sim.import_history(history);
+    stepper.initialize(sim, 0.0);
+  }
+  sim.reset_ledger();
+}
+
 }  // namespace vdem

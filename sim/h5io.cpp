@@ -732,14 +732,18 @@ Array<double> Reader::read_frame(const std::string& g, std::size_t k) const {
   return out;
 }
 
+// H5Literate / H5Aiterate2 callback: append each name to the std::vector<std::string> `out`.
+template <class Info>
+static herr_t collect_name(hid_t, const char* name, const Info*, void* out) {
+  static_cast<std::vector<std::string>*>(out)->emplace_back(name);
+  return 0;
+}
+
 std::vector<std::string> Reader::children(const std::string& g) const {
   Hid obj = impl_->object(g);
   std::vector<std::string> names;
-  auto cb = [](hid_t, const char* name, const H5L_info_t*, void* out) -> herr_t {
-    static_cast<std::vector<std::string>*>(out)->emplace_back(name);
-    return 0;
-  };
-  if (H5Literate(obj.get(), H5_INDEX_NAME, H5_ITER_INC, nullptr, cb, &names) < 0)
+  if (H5Literate(obj.get(), H5_INDEX_NAME, H5_ITER_INC, nullptr, collect_name<H5L_info_t>, &names) <
+      0)
     fail("cannot list " + impl_->where(g));
   return names;
 }
@@ -771,11 +775,8 @@ std::string Reader::attribute_string(const std::string& o, const std::string& na
 Attributes Reader::attributes(const std::string& o) const {
   Hid obj = impl_->object(o);
   std::vector<std::string> names;
-  auto cb = [](hid_t, const char* name, const H5A_info_t*, void* out) -> herr_t {
-    static_cast<std::vector<std::string>*>(out)->emplace_back(name);
-    return 0;
-  };
-  if (H5Aiterate2(obj.get(), H5_INDEX_NAME, H5_ITER_INC, nullptr, cb, &names) < 0)
+  if (H5Aiterate2(obj.get(), H5_INDEX_NAME, H5_ITER_INC, nullptr, collect_name<H5A_info_t>,
+                  &names) < 0)
     fail("cannot list attributes of " + impl_->where(o));
   Attributes out;
   for (const auto& name : names) {

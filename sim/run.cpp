@@ -34,23 +34,6 @@ extern "C" void on_stop(int sig) {
   stop_signal.store(sig);
 }
 
-void set_masses(Particles& p, const Scene& s) {
-  const double rho = mass_density(s);
-  for (std::size_t k = 0; k < p.size(); ++k) {
-    const double r = p.radius[k];
-    double m, inertia;
-    if (s.mass_model == MassModel::disk) {
-      m = rho * M_PI * r * r * s.thickness;
-      inertia = 0.5 * m * r * r;
-    } else {
-      m = 4.0 / 3.0 * rho * M_PI * r * r * r;
-      inertia = 0.4 * m * r * r;
-    }
-    p.mass[k] = m;
-    p.inv_mass[k] = 1 / m;
-    p.inv_inertia[k] = 1 / inertia;
-  }
-}
 
 // Uniform double in [0, 1) from 53 random bits: the same on every platform, unlike
 // std::uniform_real_distribution.
@@ -432,12 +415,7 @@ RunSummary run_with(const Scene& s, const RunOptions& o, Particles p, const std:
     // The saved forces feed the first half-kick; lists and history come at the first evaluation.
     sim.restore(ck->history, ck->ledger, std::size_t(ck->step));
   } else {
-    stepper.initialize(sim, 0.0);  // builds the contact lists
-    if (!history.empty()) {
-      sim.import_history(history);
-      stepper.initialize(sim, 0.0);  // forces from the restored history
-    }
-    sim.reset_ledger();
+    start_from_history(sim, stepper, history);
   }
   Observer obs{file};
   if (ck) obs.snapshots = std::size_t(ck->snapshots), obs.last_snapshot = ck->last_snapshot;
@@ -566,6 +544,24 @@ auto dispatch(const Scene& s, const ContactLaw& pp, const ContactLaw& pw, const 
 }
 
 }  // namespace
+
+void set_masses(Particles& p, const Scene& s) {
+  const double rho = mass_density(s);
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    const double r = p.radius[k];
+    double m, inertia;
+    if (s.mass_model == MassModel::disk) {
+      m = rho * M_PI * r * r * s.thickness;
+      inertia = 0.5 * m * r * r;
+    } else {
+      m = 4.0 / 3.0 * rho * M_PI * r * r * r;
+      inertia = 0.4 * m * r * r;
+    }
+    p.mass[k] = m;
+    p.inv_mass[k] = 1 / m;
+    p.inv_inertia[k] = 1 / inertia;
+  }
+}
 
 std::vector<ContactHistoryRecord> packing_history(const std::string& path) {
   std::vector<ContactHistoryRecord> out;

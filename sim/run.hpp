@@ -48,6 +48,8 @@ struct StabilityReport {
 // mass model. `deposited_from` reports the packing file used or written, when any.
 [[nodiscard]] Particles scene_particles(const Scene& s, const RunOptions& o,
                                         std::string* packing_used = nullptr);
+// Mass and inertia of every particle from its radius and the scene's mass model and density.
+void set_masses(Particles& p, const Scene& s);
 [[nodiscard]] StabilityReport stability_report(const Scene& s, const Particles& p);
 [[nodiscard]] std::string format_stability(const StabilityReport& r, double dt, double safety);
 

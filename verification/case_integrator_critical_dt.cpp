@@ -40,22 +40,6 @@ Row pair_row() {
                  "expected from the bisection and growth criterion)");
 }
 
-template <class Stepper>
-double measured_log_growth(double h) {
-  reference::LinearSystem s({1.0}, {0.0}, {1.0}, {1.0}, {0.0});
-  Stepper st;
-  st.initialize(s, 0);
-  const int n1 = 20000, n2 = 40000;
-  double e1 = 0, e2 = 0, t = 0;
-  for (int i = 0; i < n2; ++i, t += h) {
-    st.step(s, t, h);
-    const double e = s.q()[0] * s.q()[0] + s.v()[0] * s.v()[0];
-    if (i >= n1 - 200 && i < n1) e1 = std::max(e1, e);
-    if (i >= n2 - 200) e2 = std::max(e2, e);
-  }
-  return 0.5 * std::log(e2 / e1) / (n2 - n1);
-}
-
 const Register reg{
     {"integrator_critical_dt",
      "measured critical dt of a pressed pair, a 1D chain and a 2D triangular packing vs "
@@ -98,11 +82,11 @@ const Register reg{
        constexpr std::array<double, 6> g5{3.0 / 20, 251.0 / 360, 1.0, 11.0 / 18, 1.0 / 6, 1.0 / 60};
        rows.push_back(compare(
            "integrator_critical_dt_gear4", "log amplitude growth per step at omega dt = 0.34",
-           studies::gear_log_radius<5>(g4, 0.34), measured_log_growth<Gear4>(0.34), 0.01,
+           studies::gear_log_radius<5>(g4, 0.34), studies::measured_log_growth<Gear4>(0.34), 0.01,
            "amplification matrix by hand; >0: no stable dt exists"));
        rows.push_back(compare(
            "integrator_critical_dt_gear5", "log amplitude growth per step at omega dt = 0.34",
-           studies::gear_log_radius<6>(g5, 0.34), measured_log_growth<Gear5>(0.34), 0.01,
+           studies::gear_log_radius<6>(g5, 0.34), studies::measured_log_growth<Gear5>(0.34), 0.01,
            "amplification matrix by hand; >0: no stable dt exists"));
        return rows;
      }}};

@@ -69,21 +69,14 @@ Scene random_scene(std::size_t n_pairs) {
   return s;
 }
 
-template <class Model>
-typename Model::Params params_of(const PaperModel::Params& p) {
-  typename Model::Params out{};
-  out.normal = p.normal;
-  if constexpr (Model::has_tangential) out.tangential = p.tangential;
-  if constexpr (Model::has_rolling) out.rolling = p.rolling;
-  return out;
-}
-
-template <class Model>
-typename Model::History history_of(const PaperModel::History& h) {
-  typename Model::History out{};
-  out.normal = h.normal;
-  if constexpr (Model::has_tangential) out.tangential = h.tangential;
-  if constexpr (Model::has_rolling) out.rolling = h.rolling;
+// The laws of Model taken from the PaperModel's Params or History (both have normal, tangential
+// and rolling parts): Out is Model::Params or Model::History.
+template <class Model, class Out, class In>
+Out narrowed(const In& in) {
+  Out out{};
+  out.normal = in.normal;
+  if constexpr (Model::has_tangential) out.tangential = in.tangential;
+  if constexpr (Model::has_rolling) out.rolling = in.rolling;
   return out;
 }
 
@@ -92,12 +85,13 @@ void check_against_composition() {
   const std::size_t n_pairs = *rc::gen::inRange<std::size_t>(1, 3 * detail::pair_block + 7);
   const Scene s = random_scene(n_pairs);
   const PaperModel::Params paper = random_params();
-  const auto prm = params_of<Model>(paper);
+  const auto prm = narrowed<Model, typename Model::Params>(paper);
   const double dt = uniform(1e-6, 1e-3);
   std::vector<typename Model::History> h(n_pairs), next(n_pairs);
   for (std::size_t k = 0; k < n_pairs; ++k) {
     const double reach = s.radius[s.pairs[k].i] + s.radius[s.pairs[k].j];
-    h[k] = history_of<Model>(random_history(paper, uniform(1e-4, 0.2) * reach));
+    h[k] =
+        narrowed<Model, typename Model::History>(random_history(paper, uniform(1e-4, 0.2) * reach));
   }
   std::vector<double> slots(4 * n_pairs, -1.0);
   const PairLoads load{&slots[0], &slots[n_pairs], &slots[2 * n_pairs], &slots[3 * n_pairs]};

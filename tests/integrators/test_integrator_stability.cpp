@@ -17,6 +17,7 @@
 namespace {
 
 using vdem::studies::gear_log_radius;
+using vdem::studies::measured_log_growth;
 using vdem::studies::network_max_omega;
 using vdem::studies::PackedAssembly;
 constexpr double kK = 1.0, kMass = 1.0, kRadius = 1.0, kDelta0 = 0.01, kPert = 1e-4;
@@ -55,25 +56,8 @@ TEST(CriticalDtPair, SymplecticEuler) {
 // gear.hpp, which stores unscaled derivatives). Its spectral radius exceeds 1 for every h > 0 for
 // the 5- and 6-value Gear (an undamped spring gains energy at any dt, slowly: log rho ~ 2.4e-5 per
 // step at h = 0.3), while the 4-value Gear is dissipative (rho < 1). So Gear has no dt below which
-// a persistent undamped contact is bounded; what the stepper must show is exactly that growth.
-// Growth of (q^2 + v^2) per step of the stepper itself, over steps 20000..40000 (transients of the
-// non-dominant roots have died; the peak over the last 200 steps of each window removes the
-// oscillation within a period).
-template <class Stepper>
-double measured_log_growth(double h) {
-  vdem::reference::LinearSystem s({1.0}, {0.0}, {1.0}, {1.0}, {0.0});
-  Stepper st;
-  st.initialize(s, 0);
-  const int n1 = 20000, n2 = 40000;
-  double e1 = 0, e2 = 0, t = 0;
-  for (int i = 0; i < n2; ++i, t += h) {
-    st.step(s, t, h);
-    const double e = s.q()[0] * s.q()[0] + s.v()[0] * s.v()[0];
-    if (i >= n1 - 200 && i < n1) e1 = std::max(e1, e);
-    if (i >= n2 - 200) e2 = std::max(e2, e);
-  }
-  return 0.5 * std::log(e2 / e1) / (n2 - n1);
-}
+// a persistent undamped contact is bounded; what the stepper must show is exactly that growth
+// (studies::measured_log_growth measures it on the stepper itself).
 
 constexpr std::array<double, 5> kGear4{19.0 / 120, 3.0 / 4, 1.0, 1.0 / 2, 1.0 / 12};
 constexpr std::array<double, 6> kGear5{3.0 / 20, 251.0 / 360, 1.0, 11.0 / 18, 1.0 / 6, 1.0 / 60};
