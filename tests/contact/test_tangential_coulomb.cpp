@@ -3,6 +3,7 @@
 #include <rapidcheck/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "contact/tangential_coulomb.hpp"
 #include "random_contact.hpp"
@@ -63,7 +64,9 @@ RC_GTEST_PROP(CappedIncrementProperty, NeverNegativeAndTheSpecReturnMapping, ())
 
 // At a constant cap, brute force: walk the increment in 10^4 sub-steps (elastic, then sliding at
 // the cap) and sum cap x slip. Exact for the kernel; the sub-steps resolve the slip onset to
-// |inc|/10^4, so the bound is cap |inc| / 10^4.
+// |inc|/10^4, so the bound is cap |inc| / 10^4. The walk itself rounds 10^4 times: each sum errs
+// by at most half an ulp of its result (|f| <= c + |inc|), so the final value may differ from the
+// kernel's by n eps (c + |inc|) / 2 (a seed gave 1.05e-12 against an earlier fixed 1e-12).
 RC_GTEST_PROP(CappedIncrementProperty, ConstantCapDissipationIsCapTimesSlip, ()) {
   const double c = uniform(0, 2), a = uniform(-c, c), inc = uniform(-5, 5);
   const auto r = capped_increment(a, inc, c);
@@ -75,7 +78,8 @@ RC_GTEST_PROP(CappedIncrementProperty, ConstantCapDissipationIsCapTimesSlip, ())
     lost += c * std::abs(trial - next);
     f = next;
   }
-  RC_ASSERT(std::abs(f - r.value) <= 1e-12);
+  const double walk_rounding = n * std::numeric_limits<double>::epsilon() * (c + std::abs(inc));
+  RC_ASSERT(std::abs(f - r.value) <= 0.5 * walk_rounding);
   RC_ASSERT(std::abs(r.dissipated_k - lost) <= c * std::abs(inc) / n + 1e-12);
 }
 
