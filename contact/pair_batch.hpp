@@ -137,10 +137,10 @@ inline void evaluate_pair_block(const typename Model::Coefficients& c, double dt
       ti += rr.torque;
       tj -= rr.torque;
     }
-    lfx[m] = touch ? fn * nx - fs * ny : 0.0;
-    lfy[m] = touch ? fn * ny + fs * nx : 0.0;
-    lti[m] = touch ? ti : 0.0;
-    ltj[m] = touch ? tj : 0.0;
+    lfx[m] = branchless::keep_if(touch, fn * nx - fs * ny);
+    lfy[m] = branchless::keep_if(touch, fn * ny + fs * nx);
+    lti[m] = branchless::keep_if(touch, ti);
+    ltj[m] = branchless::keep_if(touch, tj);
     loss_n += touch ? nr.dissipated : 0.0;
     loss_s += touch ? s_loss : s_release;
     loss_r += touch ? r_loss : r_release;

@@ -5,6 +5,9 @@
 // is control flow and stops the loop from vectorising.
 #pragma once
 
+#include <bit>
+#include <cstdint>
+
 namespace vdem::branchless {
 
 [[nodiscard]] constexpr double max(double a, double b) noexcept {
@@ -15,6 +18,13 @@ namespace vdem::branchless {
 }
 [[nodiscard]] constexpr double clamp(double v, double lo, double hi) noexcept {
   return v < lo ? lo : (hi < v ? hi : v);
+}
+
+// v where `keep`, else +0.0, by a bitwise AND: a plain store of its result stays a plain store.
+// (`keep ? v : 0.0` stored to an array in an `omp simd` loop, GCC 12 makes a read of the array,
+// a blend and a store: a demand load of a line the loop only writes.)
+[[nodiscard]] constexpr double keep_if(bool keep, double v) noexcept {
+  return std::bit_cast<double>(std::bit_cast<std::uint64_t>(v) & (std::uint64_t{0} - keep));
 }
 
 }  // namespace vdem::branchless
