@@ -507,13 +507,16 @@ class Simulation {
         double fx = wx[k], fy = wy[k], tq = 0;
         // In pair order: the pairs where k is j (their i < k: listed first), then those where k
         // is i (contiguous in the list). j takes minus the force, an exact negation, and its
-        // own torque.
+        // own torque. Not unrolled: the lists are a few pairs long, and GCC's unrolled versions
+        // of such short loops measured slower (docs/performance.md).
+#pragma GCC unroll 1
         for (std::uint32_t e = j_offset[k]; e < j_offset[k + 1]; ++e) {
           const std::uint32_t q = j_pair[e];
           fx -= lfx[q];
           fy -= lfy[q];
           tq += ltj[q];
         }
+#pragma GCC unroll 1
         for (std::uint32_t q = i_first[k]; q < i_first[k + 1]; ++q) {
           fx += lfx[q];
           fy += lfy[q];
