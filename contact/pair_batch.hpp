@@ -23,6 +23,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <vector>
 
 #include "../kernels/branchless.hpp"
 #include "../kernels/neighbor_grid.hpp"
@@ -33,13 +34,35 @@ namespace vdem {
 
 // Particle arrays as the pair kernel reads them (all of length >= the largest index).
 struct PairParticles {
-  const double* x;       // [L]
-  const double* y;       // [L]
-  const double* vx;      // [L/T]
-  const double* vy;      // [L/T]
-  const double* omega;   // [1/T]
-  const double* radius;  // [L] > 0
+  const double* x;      // [L]
+  const double* y;      // [L]
+  const double* vx;     // [L/T]
+  const double* vy;     // [L/T]
+  const double* omega;  // [1/T]
 };
+
+// The radii of each pair, indexed by pair like the loads: they change only when the list does,
+// so they are laid out once per list (pair_radii) and streamed, not gathered from the particles
+// at every evaluation, and the rolling law's R* = R_i R_j / (R_i + R_j) costs no division.
+struct PairRadii {
+  const double* ri;     // [L] > 0, radius of i
+  const double* rj;     // [L] > 0, radius of j
+  const double* r_eff;  // [L] R_i R_j / (R_i + R_j)
+};
+
+// Per-pair radii of `pairs` from the particle radii, into the three arrays (resized).
+inline void pair_radii(const double* radius, const PairIndex* pairs, std::size_t n,
+                       std::vector<double>& ri, std::vector<double>& rj,
+                       std::vector<double>& r_eff) {
+  ri.resize(n);
+  rj.resize(n);
+  r_eff.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    ri[k] = radius[pairs[k].i];
+    rj[k] = radius[pairs[k].j];
+    r_eff[k] = ri[k] * rj[k] / (ri[k] + rj[k]);
+  }
+}
 
 struct PairBatchSummary {
   Dissipation dissipated;          // this evaluation's losses, including released springs
@@ -66,7 +89,6 @@ struct alignas(64) PairBlock {
   double dx[pair_block], dy[pair_block];    // [L] x_i - x_j
   double dvx[pair_block], dvy[pair_block];  // [L/T] v_i - v_j
   double wi[pair_block], wj[pair_block];    // [1/T]
-  double ri[pair_block], rj[pair_block];    // [L]
 };
 
 [[gnu::noinline, gnu::optimize("no-tree-vectorize")]] inline void load_pair_block(
@@ -80,14 +102,12 @@ struct alignas(64) PairBlock {
     b.dvy[m] = p.vy[i] - p.vy[j];
     b.wi[m] = p.omega[i];
     b.wj[m] = p.omega[j];
-    b.ri[m] = p.radius[i];
-    b.rj[m] = p.radius[j];
   }
 }
 
 template <class Model>
 inline void evaluate_pair_block(const typename Model::Coefficients& c, double dt,
-                                const PairBlock& __restrict b, std::size_t n,
+                                const PairBlock& __restrict b, const PairRadii& r, std::size_t n,
                                 const typename Model::History* __restrict h,
                                 typename Model::History* __restrict next, const PairLoads& load,
                                 PairBatchSummary& sum) noexcept {
@@ -95,12 +115,15 @@ inline void evaluate_pair_block(const typename Model::Coefficients& c, double dt
   double* __restrict lfy = load.fy;
   double* __restrict lti = load.torque_i;
   double* __restrict ltj = load.torque_j;
+  const double* __restrict pri = r.ri;
+  const double* __restrict prj = r.rj;
+  const double* __restrict preff = r.r_eff;
   double loss_n = 0, loss_s = 0, loss_r = 0, worst = 0;
   std::size_t contacts = 0, coincident = 0;
   VDEM_PRAGMA(omp simd reduction(+ : loss_n, loss_s, loss_r, contacts, coincident)
                   reduction(max : worst))
   for (std::size_t m = 0; m < n; ++m) {
-    const double ri = b.ri[m], rj = b.rj[m];
+    const double ri = pri[m], rj = prj[m];
     const double dx = b.dx[m], dy = b.dy[m];
     const double reach = ri + rj;
     const double dist2 = dx * dx + dy * dy;
@@ -128,7 +151,7 @@ inline void evaluate_pair_block(const typename Model::Coefficients& c, double dt
       tj = -aj * fs;
     }
     if constexpr (Model::has_rolling) {
-      const double r_eff = ri * rj / reach;
+      const double r_eff = preff[m];
       const auto rr =
           Model::RollingLaw::evaluate(c.rolling, old.rolling, b.wi[m] - b.wj[m], fn, r_eff, dt);
       fresh.rolling.moment = touch ? rr.next.moment : 0.0;
@@ -162,7 +185,7 @@ inline void evaluate_pair_block(const typename Model::Coefficients& c, double dt
 // begin and end only through the blocks of detail::pair_block pairs summed in order.
 template <class Model>
 [[nodiscard]] inline PairBatchSummary evaluate_pairs(
-    const typename Model::Coefficients& c, double dt, const PairParticles& p,
+    const typename Model::Coefficients& c, double dt, const PairParticles& p, const PairRadii& r,
     const PairIndex* pairs, const typename Model::History* h, typename Model::History* next,
     const PairLoads& load, std::size_t begin, std::size_t end) noexcept {
   PairBatchSummary sum;
@@ -171,7 +194,8 @@ template <class Model>
     const std::size_t n = std::min(detail::pair_block, end - base);
     detail::load_pair_block(p, pairs + base, n, block);
     const PairLoads at{load.fx + base, load.fy + base, load.torque_i + base, load.torque_j + base};
-    detail::evaluate_pair_block<Model>(c, dt, block, n, h + base, next + base, at, sum);
+    const PairRadii rb{r.ri + base, r.rj + base, r.r_eff + base};
+    detail::evaluate_pair_block<Model>(c, dt, block, rb, n, h + base, next + base, at, sum);
   }
   return sum;
 }

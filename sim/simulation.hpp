@@ -370,6 +370,7 @@ class Simulation {
     pair_next_.assign(pairs.size(), {});
     old_pairs_.assign(pairs.begin(), pairs.end());
     for (auto* a : {&load_fx_, &load_fy_, &load_ti_, &load_tj_}) a->assign(pairs.size(), 0.0);
+    pair_radii(p_.radius.data(), pairs.data(), pairs.size(), pair_ri_, pair_rj_, pair_r_eff_);
     // Gather lists. The list is sorted by (i, j), so for particle k the pairs where it is j
     // (i < k) all precede those where it is i, and the latter are contiguous: summing j-side then
     // i-side is summing in pair order.
@@ -464,8 +465,8 @@ class Simulation {
     const std::size_t np = pairs.size(), n = p_.size();
     const std::size_t nchunks = (np + chunk - 1) / chunk;
     chunk_summary_.resize(nchunks);
-    const PairParticles view{p_.x.data(),  p_.y.data(),     p_.vx.data(),
-                             p_.vy.data(), p_.omega.data(), p_.radius.data()};
+    const PairParticles view{p_.x.data(), p_.y.data(), p_.vx.data(), p_.vy.data(), p_.omega.data()};
+    const PairRadii radii{pair_ri_.data(), pair_rj_.data(), pair_r_eff_.data()};
     const auto& coeff = pair_coeff_;
     const double dt = c_.dt;
     const PairIndex* pp = pairs.data();
@@ -500,8 +501,8 @@ class Simulation {
       }
 #pragma omp for schedule(dynamic, 1)
       for (std::size_t ch = 0; ch < nchunks; ++ch)
-        summary[ch] = evaluate_pairs<PairModel>(coeff, dt, view, pp, h, next, load, ch * chunk,
-                                                std::min(np, (ch + 1) * chunk));
+        summary[ch] = evaluate_pairs<PairModel>(coeff, dt, view, radii, pp, h, next, load,
+                                                ch * chunk, std::min(np, (ch + 1) * chunk));
 #pragma omp for schedule(static) reduction(&& : finite)
       for (std::size_t k = 0; k < n; ++k) {
         double fx = wx[k], fy = wy[k], tq = 0;
@@ -724,6 +725,7 @@ class Simulation {
   HistoryCarryScratch carry_scratch_;
   std::vector<typename PairModel::History> pair_history_, pair_next_;
   std::vector<double> load_fx_, load_fy_, load_ti_, load_tj_;  // per pair: PairLoads
+  std::vector<double> pair_ri_, pair_rj_, pair_r_eff_;         // per pair: PairRadii
   // Gather order: particle k's pairs as j are j_pair_[j_offset_[k] .. j_offset_[k+1]) (increasing),
   // its pairs as i are the pair indices [i_first_[k], i_first_[k+1]) (pairs are sorted by i).
   std::vector<std::uint32_t> j_offset_, j_pair_, i_first_;

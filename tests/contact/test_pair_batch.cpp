@@ -32,8 +32,13 @@ using testing::uniform;
 struct Scene {
   std::vector<double> x, y, vx, vy, omega, radius;
   std::vector<PairIndex> pairs;
+  mutable std::vector<double> ri, rj, r_eff;  // per pair, laid out by radii()
   [[nodiscard]] PairParticles view() const {
-    return {x.data(), y.data(), vx.data(), vy.data(), omega.data(), radius.data()};
+    return {x.data(), y.data(), vx.data(), vy.data(), omega.data()};
+  }
+  [[nodiscard]] PairRadii radii() const {
+    pair_radii(radius.data(), pairs.data(), pairs.size(), ri, rj, r_eff);
+    return {ri.data(), rj.data(), r_eff.data()};
   }
   [[nodiscard]] Disk disk(std::uint32_t k) const {
     return {{x[k], y[k]}, {vx[k], vy[k]}, omega[k], radius[k], 1.0};
@@ -95,8 +100,9 @@ void check_against_composition() {
   }
   std::vector<double> slots(4 * n_pairs, -1.0);
   const PairLoads load{&slots[0], &slots[n_pairs], &slots[2 * n_pairs], &slots[3 * n_pairs]};
-  const PairBatchSummary got = evaluate_pairs<Model>(
-      Model::prepare(prm), dt, s.view(), s.pairs.data(), h.data(), next.data(), load, 0, n_pairs);
+  const PairBatchSummary got =
+      evaluate_pairs<Model>(Model::prepare(prm), dt, s.view(), s.radii(), s.pairs.data(), h.data(),
+                            next.data(), load, 0, n_pairs);
   Dissipation want;
   double loss_tol = 0;
   std::size_t contacts = 0;
@@ -174,8 +180,8 @@ TEST(PairBatch, EvaluatesOnlyItsRange) {
   std::vector<PaperModel::History> h(3), next(3, {{7}, {7}, {7}});
   std::vector<double> slots(12, 7.0);  // 3 pairs: fx[0..2], fy[3..5], torque_i, torque_j
   const PairLoads load{&slots[0], &slots[3], &slots[6], &slots[9]};
-  const auto sum = evaluate_pairs<PaperModel>(c, 1e-4, s.view(), s.pairs.data(), h.data(),
-                                              next.data(), load, 1, 2);
+  const auto sum = evaluate_pairs<PaperModel>(c, 1e-4, s.view(), s.radii(), s.pairs.data(),
+                                              h.data(), next.data(), load, 1, 2);
   EXPECT_EQ(sum.contacts, 1u);
   EXPECT_NEAR(load.fx[1], -1e3 * 0.1, 1e-12);  // K1 overlap, pushing i = 1 towards -x
   for (int k : {0, 2, 3, 5, 6, 8, 9, 11}) EXPECT_EQ(slots[std::size_t(k)], 7.0) << k;
@@ -186,13 +192,13 @@ TEST(PairBatch, EvaluatesOnlyItsRange) {
 
 // Coincident centres in contact are counted, not hidden.
 TEST(PairBatch, CountsCoincidentCentres) {
-  Scene s{{1, 1}, {2, 2}, {0, 0}, {0, 0}, {0, 0}, {0.5, 0.5}, {{0, 1}}};
+  Scene s{{1, 1}, {2, 2}, {0, 0}, {0, 0}, {0, 0}, {0.5, 0.5}, {{0, 1}}, {}, {}, {}};
   const auto c = NoRollingModel::prepare({{1e3, 2}, {1e3, 0.5}, {}});
   std::vector<NoRollingModel::History> h(1), next(1);
   std::vector<double> slots(4);
   const PairLoads load{&slots[0], &slots[1], &slots[2], &slots[3]};
-  const auto sum = evaluate_pairs<NoRollingModel>(c, 1e-4, s.view(), s.pairs.data(), h.data(),
-                                                  next.data(), load, 0, 1);
+  const auto sum = evaluate_pairs<NoRollingModel>(c, 1e-4, s.view(), s.radii(), s.pairs.data(),
+                                                  h.data(), next.data(), load, 0, 1);
   EXPECT_EQ(sum.coincident, 1u);
   EXPECT_EQ(sum.contacts, 1u);
 }
