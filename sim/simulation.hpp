@@ -456,10 +456,12 @@ class Simulation {
       d.rolling += Model::RollingLaw::stored_energy(prm.rolling, h.rolling, r_eff);
   }
 
-  // One parallel region per evaluation: the pair chunks (shared dynamically; each chunk's result
-  // has its own slot), with the walls and the punch on one thread alongside them, then the
-  // per-particle gather (static). Side loads are added after the region, serially, in candidate
-  // order. An exception inside the region is carried out of it.
+  // One parallel region per evaluation: the pair chunks in contiguous runs, one per thread
+  // (static: thread t evaluates the pairs of the particles it gathers and kicks, so their data stay
+  // in its cache; on the 2-core VM measured, shared dynamically they moved between the cores at
+  // every phase and two threads ran slower than one), then the walls and the punch on the first
+  // thread done, then the per-particle gather (static). Side loads are added after the region,
+  // serially, in candidate order. An exception inside the region is carried out of it.
   void evaluate_contacts(double t) {
     const auto pairs = nb_.pairs();
     const std::size_t np = pairs.size(), n = p_.size();
@@ -490,6 +492,10 @@ class Simulation {
     bool finite = true;
 #pragma omp parallel
     {
+#pragma omp for schedule(static) nowait
+      for (std::size_t ch = 0; ch < nchunks; ++ch)
+        summary[ch] = evaluate_pairs<PairModel>(coeff, dt, view, radii, pp, h, next, load,
+                                                ch * chunk, std::min(np, (ch + 1) * chunk));
 #pragma omp single nowait
       {
         try {
@@ -499,10 +505,7 @@ class Simulation {
           side_error = std::current_exception();
         }
       }
-#pragma omp for schedule(dynamic, 1)
-      for (std::size_t ch = 0; ch < nchunks; ++ch)
-        summary[ch] = evaluate_pairs<PairModel>(coeff, dt, view, radii, pp, h, next, load,
-                                                ch * chunk, std::min(np, (ch + 1) * chunk));
+#pragma omp barrier
 #pragma omp for schedule(static) reduction(&& : finite)
       for (std::size_t k = 0; k < n; ++k) {
         double fx = wx[k], fy = wy[k], tq = 0;
