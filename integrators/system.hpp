@@ -26,4 +26,16 @@ concept MechanicalSystem = requires(S& s, double t) {
   s.commit();           // accept the contact history of the last compute_forces
 };
 
+// Optionally, a system whose force evaluation runs inside a parallel region that the stepper
+// opens, so that a whole step costs one region: every thread of the region calls
+// compute_forces_shared(t), which shares its loops among them and ends with a barrier (the
+// forces complete). An error is kept rather than thrown out of the region: every thread gets
+// false, and rethrow_shared_failure(), called after the region, throws it. Called outside any
+// region, compute_forces_shared is compute_forces on one thread.
+template <class S>
+concept SharedForceSystem = MechanicalSystem<S> && requires(S& s, double t) {
+  { s.compute_forces_shared(t) } -> std::same_as<bool>;
+  s.rethrow_shared_failure();
+};
+
 }  // namespace vdem

@@ -10,6 +10,9 @@
 // start state without committing.
 #pragma once
 
+#include <span>
+
+#include "../kernels/openmp.hpp"
 #include "block_ops.hpp"
 #include "system.hpp"
 
@@ -26,10 +29,27 @@ struct VelocityVerlet {
 
   template <MechanicalSystem S>
   void step(S& s, double t, double dt) {
-    integrators::kick_drift_all(s, 0.5 * dt, dt);
-    s.compute_forces(t + dt);
-    s.commit();
-    integrators::kick_all(s, 0.5 * dt);
+    if constexpr (SharedForceSystem<S>) {
+      // The whole step in one parallel region: the kicks and drift share their elements among
+      // the threads exactly as kick_drift_all and kick_all do, so the result is the same.
+      const auto& blocks = s.dof_blocks();
+      const std::span<const DofBlock> bs(blocks);
+      VDEM_PRAGMA_THREADS(omp parallel) {
+        for (const DofBlock& b : bs) integrators::kick_drift(b, 0.5 * dt, dt);
+        VDEM_PRAGMA_THREADS(omp barrier)
+        if (s.compute_forces_shared(t + dt)) {
+          VDEM_PRAGMA_THREADS(omp single nowait)
+          s.commit();
+          for (const DofBlock& b : bs) integrators::kick(b, 0.5 * dt);
+        }
+      }
+      s.rethrow_shared_failure();
+    } else {
+      integrators::kick_drift_all(s, 0.5 * dt, dt);
+      s.compute_forces(t + dt);
+      s.commit();
+      integrators::kick_all(s, 0.5 * dt);
+    }
   }
 };
 

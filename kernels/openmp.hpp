@@ -9,3 +9,11 @@
 #else
 #define VDEM_PRAGMA(x)
 #endif
+
+// Thread constructs (parallel, barrier, single): only with real OpenMP (-fopenmp). Under
+// -fopenmp-simd alone GCC warns about barrier and single, and there is one thread anyway.
+#if defined(_OPENMP)
+#define VDEM_PRAGMA_THREADS(x) _Pragma(#x)
+#else
+#define VDEM_PRAGMA_THREADS(x)
+#endif

@@ -7,6 +7,8 @@
 // pair's load is computed once into a per-pair slot (in parallel), then every particle gathers
 // its pairs' loads in pair order (in parallel). No atomics, no thread-private buffers: the sums
 // are bitwise the same for any thread count. Ledger sums use fixed-size chunks for the same reason.
+// It is also a SharedForceSystem: velocity Verlet runs a whole step of it in one parallel region
+// (compute_forces_shared), which on 2 cores saves two of the three region start-ups per step.
 #pragma once
 
 #include <omp.h>
@@ -21,6 +23,7 @@
 #include <span>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "contact/model.hpp"
@@ -136,18 +139,44 @@ class Simulation {
   [[nodiscard]] std::span<const DofBlock> dof_blocks() const noexcept { return blocks_; }
 
   void compute_forces(double t) {
-    eval_time_ = t;
-    if (rebuild_next_ || nb_.needs_rebuild(p_.x, p_.y, punch_travel_since_build(t))) {
-      rebuild(t);
-      rebuild_next_ = false;
-      if (!pending_import_.empty()) {
-        (void)import_history(pending_import_);
-        pending_import_.clear();
+#pragma omp parallel
+    (void)compute_forces_shared(t);
+    rethrow_shared_failure();
+  }
+
+  // --- SharedForceSystem (integrators/system.hpp) -------------------------------------------
+  // compute_forces for a stepper that runs a whole step in one parallel region: every thread of
+  // the region calls it (it shares its loops among them and ends with a barrier, the forces
+  // complete); outside a region one thread does all of it. An error is kept, not thrown out of
+  // the region: every thread gets false, and rethrow_shared_failure() throws it afterwards.
+  [[nodiscard]] bool compute_forces_shared(double t) {
+#pragma omp single
+    {
+      shared_error_ = nullptr;
+      try {
+        prepare_evaluation(t);
+      } catch (...) {
+        shared_error_ = std::current_exception();
       }
     }
-    pending_ = {};
+    if (shared_error_) return false;
     evaluate_contacts(t);
+#pragma omp single
+    {
+      try {
+        finish_contacts();
+      } catch (...) {
+        shared_error_ = std::current_exception();
+      }
+    }
+    if (shared_error_) return false;
     if (c_.local_damping > 0) damp();
+    return true;
+  }
+  void rethrow_shared_failure() {
+    if (!shared_error_) return;
+    const std::exception_ptr e = std::exchange(shared_error_, nullptr);
+    std::rethrow_exception(e);
   }
 
   void commit() {
@@ -161,19 +190,39 @@ class Simulation {
   }
 
   // --- state and observation ----------------------------------------------------------------
-  [[nodiscard]] const Particles& particles() const noexcept { return p_; }
-  [[nodiscard]] Particles& particles() noexcept { return p_; }
-  [[nodiscard]] const std::optional<PunchBody>& punch() const noexcept { return punch_; }
-  [[nodiscard]] const std::vector<HalfPlane>& walls() const noexcept { return walls_; }
-  [[nodiscard]] std::size_t steps() const noexcept { return steps_; }
-  [[nodiscard]] const StepStats& stats() const noexcept { return stats_; }
-  [[nodiscard]] const Config& config() const noexcept { return c_; }
+  [[nodiscard]] const Particles& particles() const noexcept {
+    return p_;
+  }
+  [[nodiscard]] Particles& particles() noexcept {
+    return p_;
+  }
+  [[nodiscard]] const std::optional<PunchBody>& punch() const noexcept {
+    return punch_;
+  }
+  [[nodiscard]] const std::vector<HalfPlane>& walls() const noexcept {
+    return walls_;
+  }
+  [[nodiscard]] std::size_t steps() const noexcept {
+    return steps_;
+  }
+  [[nodiscard]] const StepStats& stats() const noexcept {
+    return stats_;
+  }
+  [[nodiscard]] const Config& config() const noexcept {
+    return c_;
+  }
 
   // Vertical force of the particles on the punch at the last evaluation (upward positive) [F].
-  [[nodiscard]] double punch_load() const noexcept { return punch_force_.y(); }
-  [[nodiscard]] Vec2 punch_force() const noexcept { return punch_force_; }
+  [[nodiscard]] double punch_load() const noexcept {
+    return punch_force_.y();
+  }
+  [[nodiscard]] Vec2 punch_force() const noexcept {
+    return punch_force_;
+  }
   // Sum of the wall reaction forces on the particles at the last evaluation [F].
-  [[nodiscard]] Vec2 wall_force_on_particles() const noexcept { return wall_force_; }
+  [[nodiscard]] Vec2 wall_force_on_particles() const noexcept {
+    return wall_force_;
+  }
 
   // Kinetic, potential, stored energies now; cumulative terms from the commits so far.
   [[nodiscard]] EnergyLedger ledger() const {
@@ -193,7 +242,9 @@ class Simulation {
   }
   // Rebuild the contact lists at the next evaluation (at a checkpoint, so that a run resumed
   // from it, which must build them then, continues with the same lists).
-  void request_rebuild() noexcept { rebuild_next_ = true; }
+  void request_rebuild() noexcept {
+    rebuild_next_ = true;
+  }
   // Resume: the history to place on the lists the next evaluation builds, and the cumulative
   // ledger terms and step count of the checkpoint.
   void restore(std::vector<ContactHistoryRecord> history, const EnergyLedger& cumulative,
@@ -456,17 +507,33 @@ class Simulation {
       d.rolling += Model::RollingLaw::stored_energy(prm.rolling, h.rolling, r_eff);
   }
 
-  // One parallel region per evaluation: the pair chunks in contiguous runs, one per thread
-  // (static: thread t evaluates the pairs of the particles it gathers and kicks, so their data stay
-  // in its cache; on the 2-core VM measured, shared dynamically they moved between the cores at
-  // every phase and two threads ran slower than one), then the walls and the punch on the first
-  // thread done, then the per-particle gather (static). Side loads are added after the region,
-  // serially, in candidate order. An exception inside the region is carried out of it.
+  // The list check and rebuild, and the per-evaluation sizes (one thread).
+  void prepare_evaluation(double t) {
+    eval_time_ = t;
+    if (rebuild_next_ || nb_.needs_rebuild(p_.x, p_.y, punch_travel_since_build(t))) {
+      rebuild(t);
+      rebuild_next_ = false;
+      if (!pending_import_.empty()) {
+        (void)import_history(pending_import_);
+        pending_import_.clear();
+      }
+    }
+    pending_ = {};
+    side_error_ = nullptr;
+    non_finite_ = false;
+    chunk_summary_.resize((nb_.pairs().size() + chunk - 1) / chunk);
+    if (c_.local_damping > 0) damp_removed_.assign((p_.size() + chunk - 1) / chunk, 0.0);
+  }
+
+  // Called by every thread of the region: the pair chunks in contiguous runs, one per thread
+  // (static: thread t evaluates the pairs of the particles it gathers and kicks, so their data
+  // stay in its cache; on the 2-core VM measured, shared dynamically they moved between the cores
+  // at every phase and two threads ran slower than one), then the walls and the punch on the
+  // first thread done, then the per-particle gather (static). Ends with a barrier.
   void evaluate_contacts(double t) {
     const auto pairs = nb_.pairs();
     const std::size_t np = pairs.size(), n = p_.size();
-    const std::size_t nchunks = (np + chunk - 1) / chunk;
-    chunk_summary_.resize(nchunks);
+    const std::size_t nchunks = chunk_summary_.size();
     const PairParticles view{p_.x.data(), p_.y.data(), p_.vx.data(), p_.vy.data(), p_.omega.data()};
     const PairRadii radii{pair_ri_.data(), pair_rj_.data(), pair_r_eff_.data()};
     const auto& coeff = pair_coeff_;
@@ -488,66 +555,69 @@ class Simulation {
     double* tq_out = p_.torque.data();
     const double* wx = weight_x_.data();
     const double* wy = weight_y_.data();
-    std::exception_ptr side_error;
-    bool finite = true;
-#pragma omp parallel
-    {
 #pragma omp for schedule(static) nowait
-      for (std::size_t ch = 0; ch < nchunks; ++ch)
-        summary[ch] = evaluate_pairs<PairModel>(coeff, dt, view, radii, pp, h, next, load,
-                                                ch * chunk, std::min(np, (ch + 1) * chunk));
+    for (std::size_t ch = 0; ch < nchunks; ++ch)
+      summary[ch] = evaluate_pairs<PairModel>(coeff, dt, view, radii, pp, h, next, load, ch * chunk,
+                                              std::min(np, (ch + 1) * chunk));
 #pragma omp single nowait
-      {
-        try {
-          wall_loop();
-          punch_loop(t);
-        } catch (...) {
-          side_error = std::current_exception();
-        }
-      }
-#pragma omp barrier
-#pragma omp for schedule(static) reduction(&& : finite)
-      for (std::size_t k = 0; k < n; ++k) {
-        double fx = wx[k], fy = wy[k], tq = 0;
-        // In pair order: the pairs where k is j (their i < k: listed first), then those where k
-        // is i (contiguous in the list). j takes minus the force, an exact negation, and its
-        // own torque. Not unrolled: the lists are a few pairs long, and GCC's unrolled versions
-        // of such short loops measured slower (docs/performance.md).
-#pragma GCC unroll 1
-        for (std::uint32_t e = j_offset[k]; e < j_offset[k + 1]; ++e) {
-          const std::uint32_t q = j_pair[e];
-          fx -= lfx[q];
-          fy -= lfy[q];
-          tq += ltj[q];
-        }
-#pragma GCC unroll 1
-        for (std::uint32_t q = i_first[k]; q < i_first[k + 1]; ++q) {
-          fx += lfx[q];
-          fy += lfy[q];
-          tq += lti[q];
-        }
-        fx_out[k] = fx;
-        fy_out[k] = fy;
-        tq_out[k] = tq;
-        finite = finite && std::isfinite(fx + fy + tq);  // inf - inf is NaN: never missed
+    {
+      try {
+        wall_loop();
+        punch_loop(t);
+      } catch (...) {
+        side_error_ = std::current_exception();
       }
     }
+#pragma omp barrier
+#pragma omp for schedule(static)
+    for (std::size_t k = 0; k < n; ++k) {
+      double fx = wx[k], fy = wy[k], tq = 0;
+      // In pair order: the pairs where k is j (their i < k: listed first), then those where k
+      // is i (contiguous in the list). j takes minus the force, an exact negation, and its
+      // own torque. Not unrolled: the lists are a few pairs long, and GCC's unrolled versions
+      // of such short loops measured slower (docs/performance.md).
+#pragma GCC unroll 1
+      for (std::uint32_t e = j_offset[k]; e < j_offset[k + 1]; ++e) {
+        const std::uint32_t q = j_pair[e];
+        fx -= lfx[q];
+        fy -= lfy[q];
+        tq += ltj[q];
+      }
+#pragma GCC unroll 1
+      for (std::uint32_t q = i_first[k]; q < i_first[k + 1]; ++q) {
+        fx += lfx[q];
+        fy += lfy[q];
+        tq += lti[q];
+      }
+      fx_out[k] = fx;
+      fy_out[k] = fy;
+      tq_out[k] = tq;
+      if (!std::isfinite(fx + fy + tq)) {  // inf - inf is NaN: never missed
+#pragma omp atomic write
+        non_finite_ = true;
+      }
+    }
+  }
+
+  // After the gather (one thread): the chunk summaries in fixed order, the checks, the side loads
+  // added serially in candidate order.
+  void finish_contacts() {
     std::size_t contacts = 0, coincident = 0;
     double worst = 0;
-    for (std::size_t ch = 0; ch < nchunks; ++ch) {  // fixed order: thread-count independent
-      pending_.dissipated += chunk_summary_[ch].dissipated;
-      contacts += chunk_summary_[ch].contacts;
-      coincident += chunk_summary_[ch].coincident;
-      worst = std::max(worst, chunk_summary_[ch].worst_overlap_ratio);
+    for (const PairBatchSummary& c : chunk_summary_) {  // fixed order: thread-count independent
+      pending_.dissipated += c.dissipated;
+      contacts += c.contacts;
+      coincident += c.coincident;
+      worst = std::max(worst, c.worst_overlap_ratio);
     }
     stats_.contacts = contacts;
     stats_.max_overlap_ratio = worst;
     if (coincident > 0 || worst > c_.max_overlap_ratio) report_pair_failure();
-    if (side_error) std::rethrow_exception(side_error);
+    if (side_error_) std::rethrow_exception(std::exchange(side_error_, nullptr));
     for (std::size_t c = 0; c < wall_cand_.size(); ++c)
       add_side(wall_cand_[c].particle, wall_load_[c]);
     for (std::size_t c = 0; c < punch_cand_.size(); ++c) add_side(punch_cand_[c], punch_load_[c]);
-    if (!finite) find_non_finite();  // the flag may be an overflow of fx + fy + tq alone
+    if (non_finite_) find_non_finite();  // the flag may be an overflow of fx + fy + tq alone
     for (std::size_t c = 0; c < wall_cand_.size(); ++c) check_finite(wall_cand_[c].particle);
     for (std::size_t c = 0; c < punch_cand_.size(); ++c) check_finite(punch_cand_[c]);
   }
@@ -646,12 +716,11 @@ class Simulation {
 
   // Cundall's local non-viscous damping (deposition only): each DOF's force is reduced by
   // alpha |F| in the direction opposing its velocity. The removed power is booked as `damping`.
-  // In parallel over fixed blocks of particles, the removed power summed block by block in order
-  // (thread-count independent).
+  // Called by every thread of the region: fixed blocks of particles shared among them, the removed
+  // power summed block by block in order (thread-count independent). Ends with a barrier.
   void damp() {
     const double a = c_.local_damping;
-    const std::size_t n = p_.size(), nblocks = (n + chunk - 1) / chunk;
-    damp_removed_.assign(nblocks, 0.0);
+    const std::size_t n = p_.size(), nblocks = damp_removed_.size();
     double* __restrict fx = p_.fx.data();
     double* __restrict fy = p_.fy.data();
     double* __restrict tq = p_.torque.data();
@@ -664,16 +733,19 @@ class Simulation {
       f -= d;
       return d * v;
     };
-#pragma omp parallel for schedule(static) if (n >= integrators::parallel_dofs / 3)
+#pragma omp for schedule(static)
     for (std::size_t b = 0; b < nblocks; ++b) {
       double sum = 0;
       for (std::size_t k = b * chunk; k < std::min(n, (b + 1) * chunk); ++k)
         sum += one(fx[k], vx[k]) + one(fy[k], vy[k]) + one(tq[k], w[k]);
       removed[b] = sum;
     }
-    double total = 0;
-    for (std::size_t b = 0; b < nblocks; ++b) total += removed[b];
-    pending_.damping = total * c_.dt;
+#pragma omp single
+    {
+      double total = 0;
+      for (std::size_t b = 0; b < nblocks; ++b) total += removed[b];
+      pending_.damping = total * c_.dt;
+    }
   }
 
   // Visit every contact touching at the current positions, each with its slot in its list and
@@ -746,6 +818,9 @@ class Simulation {
   std::vector<double> damp_removed_;
 
   Pending pending_;
+  // Errors and flags of a shared evaluation, written by one thread between barriers.
+  std::exception_ptr shared_error_, side_error_;
+  bool non_finite_ = false;
   EnergyLedger ledger_;
   StepStats stats_;
   Vec2 punch_force_ = Vec2::Zero();

@@ -1,8 +1,10 @@
 // Thread-count independence of the composed time step on a bed large enough for every parallel
-// path: 4,800 disks give ~13 pair chunks (dynamically shared), 14,400 DOFs (parallel kicks and
-// drifts, >= integrators::parallel_dofs), walls and a punch (their loop beside the pair chunks)
-// and list rebuilds. The same steps on 1, 2 and 3 threads must give bitwise the same state:
-// every sum has a fixed order (pair slots gathered in pair order, chunked reductions).
+// path: 4,800 disks give ~13 pair chunks (a contiguous run per thread), 14,400 DOFs (parallel
+// kicks and drifts, >= integrators::parallel_dofs), walls and a punch (on the first thread done
+// with its pairs) and list rebuilds. The same steps on 1, 2 and 3 threads must give bitwise the
+// same state: every sum has a fixed order (pair slots gathered in pair order, chunked
+// reductions). And velocity Verlet's one-region step (SharedForceSystem) must be bitwise the
+// plain composition kick-drift, compute_forces, commit, kick.
 #include <gtest/gtest.h>
 #include <omp.h>
 
@@ -73,13 +75,23 @@ struct Outcome {
   StepStats stats;
 };
 
-Outcome run(int threads, double damping, int steps) {
+// `plain`: each step as the four calls the one-region step stands for, each its own region.
+Outcome run(int threads, double damping, int steps, bool plain = false) {
   omp_set_num_threads(threads);
   Sim sim = make_bed(damping);
   VelocityVerlet vv;
   vv.initialize(sim, 0);
   const double dt = sim.config().dt;
-  for (int s = 0; s < steps; ++s) vv.step(sim, s * dt, dt);
+  for (int s = 0; s < steps; ++s) {
+    if (plain) {
+      integrators::kick_drift_all(sim, 0.5 * dt, dt);
+      sim.compute_forces(s * dt + dt);  // t + dt, as VelocityVerlet::step computes it
+      sim.commit();
+      integrators::kick_all(sim, 0.5 * dt);
+    } else {
+      vv.step(sim, s * dt, dt);
+    }
+  }
   omp_set_num_threads(1);
   return {sim.particles(), sim.punch_load(), sim.ledger(), sim.stats()};
 }
@@ -121,6 +133,15 @@ TEST(Threads, DampedDepositionStepBitwiseEqualOnOneAndTwoThreads) {
   const Outcome one = run(1, 0.7, steps);
   ASSERT_GT(one.ledger.damping, 0.0);
   expect_bitwise_equal(one, run(2, 0.7, steps));
+}
+
+TEST(Threads, OneRegionStepIsThePlainCompositionBitwise) {
+  static_assert(SharedForceSystem<Sim>);
+  constexpr int steps = 200;
+  const Outcome shared = run(2, 0.7, steps);
+  ASSERT_GT(shared.ledger.damping, 0.0);  // the damped path, the largest shared evaluation
+  expect_bitwise_equal(shared, run(2, 0.7, steps, true));
+  expect_bitwise_equal(run(1, 0, steps), run(1, 0, steps, true));
 }
 
 }  // namespace
