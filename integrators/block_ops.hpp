@@ -48,11 +48,17 @@ inline constexpr std::size_t parallel_dofs = 8192;
   return n;
 }
 
+// The size test is outside the pragma: `omp parallel if (false)` still starts a one-thread team,
+// ~1 us per call here, 30x the whole step of a two-disk collision.
 template <class S>
 void kick_all(S& s, double h) noexcept {
   const auto& blocks = s.dof_blocks();  // binds a returned-by-value container for the loop
   const std::span<const DofBlock> bs(blocks);
-  VDEM_PRAGMA(omp parallel if (total_dofs(bs) >= parallel_dofs))
+  if (total_dofs(bs) < parallel_dofs) {
+    for (const DofBlock& b : bs) kick(b, h);
+    return;
+  }
+  VDEM_PRAGMA_THREADS(omp parallel)
   for (const DofBlock& b : bs) kick(b, h);
 }
 
@@ -60,7 +66,11 @@ template <class S>
 void kick_drift_all(S& s, double h, double dt) noexcept {
   const auto& blocks = s.dof_blocks();
   const std::span<const DofBlock> bs(blocks);
-  VDEM_PRAGMA(omp parallel if (total_dofs(bs) >= parallel_dofs))
+  if (total_dofs(bs) < parallel_dofs) {
+    for (const DofBlock& b : bs) kick_drift(b, h, dt);
+    return;
+  }
+  VDEM_PRAGMA_THREADS(omp parallel)
   for (const DofBlock& b : bs) kick_drift(b, h, dt);
 }
 
