@@ -42,6 +42,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_cache.hpp"
 #include "contact/model.hpp"
 #include "integrators/velocity_verlet.hpp"
 #include "sim/build.hpp"
@@ -62,18 +63,11 @@ std::string scene_path(const char* name) {
   return std::string(VDEM_SOURCE_DIR) + "/scenes/paper/" + name;
 }
 
-fs::path cache_folder() {
-  if (const char* c = std::getenv("VDEM_BENCH_CACHE"); c && *c) return c;
-  std::error_code ec;
-  const fs::path exe = fs::canonical("/proc/self/exe", ec);
-  return ec ? fs::path("bench-cache") : exe.parent_path().parent_path() / "bench-cache";
-}
-
 const std::string& packing_file() {
   static const std::string path = [] {
     if (!g_packing.empty()) return g_packing;
     const vdem::Scene base = vdem::load_scene(scene_path("base.toml"));
-    const fs::path folder = cache_folder();
+    const fs::path folder = vdem::bench::cache_folder();
     fs::create_directories(folder);
     const std::string file = (folder / ("packing-" + vdem::deposition_key(base) + ".h5")).string();
     vdem::RunOptions o;

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_cache.hpp"
 #include "integrators/velocity_verlet.hpp"
 #include "sim/build.hpp"
 #include "sim/run.hpp"
@@ -45,7 +46,7 @@ struct PunchAssemblyProblem {
     scene = load_scene(std::string(VDEM_SOURCE_DIR) + "/scenes/small/punch.toml");
     scene.duration = duration;
     RunOptions o;
-    o.output_folder = (std::filesystem::current_path() / "bench-cache").string();
+    o.output_folder = vdem::bench::cache_folder().string();
     o.threads = 1;
     std::string packing;
     bed = scene_particles(scene, o, &packing);
