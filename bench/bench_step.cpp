@@ -20,6 +20,8 @@
 // BM_StepThreads/T       BM_Step with PaperModel on T threads (wall time); speedup = 1-thread wall
 // /
 //                        T-thread wall of the runs just before it, in the same process
+// BM_HostCeiling/2       the speed-up two threads can have on this machine now (counter
+//                        `ceiling`): independent L1-resident multiply-add sweeps, 1 vs 2 threads
 // BM_StepPerN/N          cost per particle-step for N disks on a jittered hexagonal lattice
 //                        (nearly monodisperse, R = a/2 (1 + U[-0.01, 0.01]), ~3 contacts per disk,
 //                        overlaps <= 2 % of R), no gravity, no walls, no punch, small random
@@ -169,6 +171,35 @@ void BM_StepThreads(benchmark::State& state) {
   omp_set_num_threads(1);
 }
 
+// The 2-core speed-up the machine allows at the moment, to read BM_StepThreads against: two
+// threads each run a multiply-add sweep over an L1-resident array of their own (no shared data,
+// no synchronisation inside), against one thread doing one of them alone.
+// ceiling = 2 x (1-thread time) / (2-thread time): 2 on two free cores, less when the host
+// shares them.
+void BM_HostCeiling(benchmark::State& state) {
+  constexpr std::size_t n = 2048;  // 16 KB per thread
+  constexpr int sweeps = 20000;
+  constexpr std::size_t stride = n + 64;  // a gap of 512 bytes: no cache line is shared
+  std::vector<double> buf(2 * stride, 1.0);
+  auto sweep = [](double* a) {
+    for (int r = 0; r < sweeps; ++r)
+      for (std::size_t i = 0; i < n; ++i) a[i] = a[i] * 0.9999 + 0.5;
+    benchmark::DoNotOptimize(a);
+    benchmark::ClobberMemory();
+  };
+  double one = 0, two = 0;
+  for (auto _ : state) {
+    auto start = Clock::now();
+    sweep(buf.data());
+    one += std::chrono::duration<double>(Clock::now() - start).count();
+    start = Clock::now();
+#pragma omp parallel num_threads(2)
+    sweep(buf.data() + stride * std::size_t(omp_get_thread_num() % 2));
+    two += std::chrono::duration<double>(Clock::now() - start).count();
+  }
+  state.counters["ceiling"] = two > 0 ? 2 * one / two : 0;
+}
+
 using LatticeSim = vdem::Simulation<vdem::PaperModel, vdem::NoRollingModel>;
 
 std::unique_ptr<LatticeSim> lattice_simulation(std::size_t n) {
@@ -234,6 +265,10 @@ void register_all() {
       ->MeasureProcessCPUTime()
       ->Unit(benchmark::kMillisecond)
       ->MinTime(1.0);
+  benchmark::RegisterBenchmark("BM_HostCeiling/2", BM_HostCeiling)
+      ->UseRealTime()
+      ->Unit(benchmark::kMillisecond)
+      ->MinTime(0.5);
   benchmark::RegisterBenchmark("BM_StepPerN", BM_StepPerN)
       ->Arg(1000)
       ->Arg(10000)
