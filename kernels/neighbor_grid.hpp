@@ -197,14 +197,23 @@ class VerletNeighbors {
   // position is not finite (the following build then reports it).
   [[nodiscard]] bool needs_rebuild(std::span<const double> x, std::span<const double> y,
                                    double extra_displacement = 0) const noexcept {
+    return needs_rebuild(x, y, extra_displacement, 0, x0_.size());
+  }
+  // The same test over particles [begin, end) only (the whole answer is the OR over a partition:
+  // threads can each take a share). Before the first build, after a count change or without room,
+  // every range answers true.
+  [[nodiscard]] bool needs_rebuild(std::span<const double> x, std::span<const double> y,
+                                   double extra_displacement, std::size_t begin,
+                                   std::size_t end) const noexcept {
     const std::size_t n = x0_.size();
     if (!valid_ || x.size() != n || y.size() != n) return true;
     const double room = 0.5 * skin_ - extra_displacement;  // [L]
     if (!(room >= 0)) return true;
     const double room2 = room * room;
     constexpr std::size_t block = 256;
-    for (std::size_t b = 0; b < n; b += block) {
-      const std::size_t e = std::min(n, b + block);
+    end = std::min(end, n);
+    for (std::size_t b = begin; b < end; b += block) {
+      const std::size_t e = std::min(end, b + block);
       bool exceeded = false;
       for (std::size_t i = b; i < e; ++i) {
         const double dx = x[i] - x0_[i], dy = y[i] - y0_[i];

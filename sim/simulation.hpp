@@ -150,6 +150,20 @@ class Simulation {
   // complete); outside a region one thread does all of it. An error is kept, not thrown out of
   // the region: every thread gets false, and rethrow_shared_failure() throws it afterwards.
   [[nodiscard]] bool compute_forces_shared(double t) {
+    // The list check, each thread on its share of the particles (the kicks' static partition,
+    // so the positions it reads are the ones it has just moved).
+    {
+      const std::size_t n = p_.size();
+      const auto threads = std::size_t(omp_get_num_threads());
+      const auto me = std::size_t(omp_get_thread_num());
+      const double travel = punch_travel_since_build(t);
+      if (!rebuild_next_ &&
+          nb_.needs_rebuild(p_.x, p_.y, travel, n * me / threads, n * (me + 1) / threads)) {
+#pragma omp atomic write
+        moved_ = true;
+      }
+    }
+#pragma omp barrier
 #pragma omp single
     {
       shared_error_ = nullptr;
@@ -510,7 +524,8 @@ class Simulation {
   // The list check and rebuild, and the per-evaluation sizes (one thread).
   void prepare_evaluation(double t) {
     eval_time_ = t;
-    if (rebuild_next_ || nb_.needs_rebuild(p_.x, p_.y, punch_travel_since_build(t))) {
+    const bool moved = std::exchange(moved_, false);
+    if (rebuild_next_ || moved) {
       rebuild(t);
       rebuild_next_ = false;
       if (!pending_import_.empty()) {
@@ -821,6 +836,7 @@ class Simulation {
   // Errors and flags of a shared evaluation, written by one thread between barriers.
   std::exception_ptr shared_error_, side_error_;
   bool non_finite_ = false;
+  bool moved_ = false;  // a thread's share of the list check failed (compute_forces_shared)
   EnergyLedger ledger_;
   StepStats stats_;
   Vec2 punch_force_ = Vec2::Zero();

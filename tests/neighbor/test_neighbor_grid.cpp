@@ -172,6 +172,42 @@ RC_GTEST_PROP(NeighborGrid, CandidatesCoverEveryContactBetweenRebuilds, ()) {
   RC_TAG(new_contacts > 0 ? "new contacts formed" : "no new contact");
 }
 
+// The range form of needs_rebuild, as threads use it: over any partition of the particles, the
+// OR of the ranges' answers is the whole answer, and a range answers true exactly when a particle
+// in it moved more than skin/2 (brute force on the displacements).
+RC_GTEST_PROP(NeighborGrid, RangeChecksPartitionTheRebuildTest, ()) {
+  const auto n = static_cast<std::size_t>(*rc::gen::inRange(1, 2000));
+  const double skin = 0.01;
+  const auto seed = *rc::gen::arbitrary<std::uint64_t>();
+  Disks d = random_disks(seed, n, 2.0, 0.6);
+  d.box = {d.box.xmin - skin, d.box.ymin - skin, d.box.xmax + skin, d.box.ymax + skin};
+  VerletNeighbors nb(skin);
+  RC_ASSERT(nb.build(d.x, d.y, d.r, d.box).ok);
+  const std::vector<double> x0 = d.x, y0 = d.y;
+  std::mt19937_64 rng(seed + 1);
+  std::uniform_real_distribution<double> u(-1, 1);
+  const int movers = *rc::gen::inRange(0, 3);  // particles moved beyond skin/2
+  for (std::size_t i = 0; i < n; ++i) {
+    d.x[i] += 0.3 * skin * u(rng);  // |d| <= 0.42 skin: inside skin/2 unless moved below
+    d.y[i] += 0.3 * skin * u(rng);
+  }
+  for (int m = 0; m < movers; ++m) d.x[std::size_t(rng() % n)] += 0.6 * skin;
+  auto moved = [&](std::size_t i) {
+    return std::hypot(d.x[i] - x0[i], d.y[i] - y0[i]) > 0.5 * skin;
+  };
+  const auto parts = static_cast<std::size_t>(*rc::gen::inRange(1, 5));
+  bool any = false;
+  for (std::size_t t = 0; t < parts; ++t) {
+    const std::size_t b = n * t / parts, e = n * (t + 1) / parts;
+    bool want = false;
+    for (std::size_t i = b; i < e; ++i) want = want || moved(i);
+    RC_ASSERT(nb.needs_rebuild(d.x, d.y, 0.0, b, e) == want);
+    any = any || want;
+  }
+  RC_ASSERT(nb.needs_rebuild(d.x, d.y) == any);
+  RC_TAG(any ? "rebuild" : "no rebuild");
+}
+
 struct History {
   std::uint64_t key = std::numeric_limits<std::uint64_t>::max();  // "new contact"
   double spring = 0;
