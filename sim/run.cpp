@@ -34,7 +34,6 @@ extern "C" void on_stop(int sig) {
   stop_signal.store(sig);
 }
 
-
 // Uniform double in [0, 1) from 53 random bits: the same on every platform, unlike
 // std::uniform_real_distribution.
 double unit(std::mt19937_64& g) {
