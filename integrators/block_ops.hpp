@@ -48,30 +48,29 @@ inline constexpr std::size_t parallel_dofs = 8192;
   return n;
 }
 
-// The size test is outside the pragma: `omp parallel if (false)` still starts a one-thread team,
-// ~1 us per call here, 30x the whole step of a two-disk collision.
-template <class S>
-void kick_all(S& s, double h) noexcept {
+// f(block) for every block: with all threads (one parallel region) when the system is this large,
+// else on the calling thread. The size test is outside the pragma: `omp parallel if (false)` still
+// starts a one-thread team, ~1 us per call here, 30x the whole step of a two-disk collision.
+template <class S, class F>
+void on_all_blocks(S& s, F&& f) noexcept {
   const auto& blocks = s.dof_blocks();  // binds a returned-by-value container for the loop
   const std::span<const DofBlock> bs(blocks);
   if (total_dofs(bs) < parallel_dofs) {
-    for (const DofBlock& b : bs) kick(b, h);
+    for (const DofBlock& b : bs) f(b);
     return;
   }
   VDEM_PRAGMA_THREADS(omp parallel)
-  for (const DofBlock& b : bs) kick(b, h);
+  for (const DofBlock& b : bs) f(b);
+}
+
+template <class S>
+void kick_all(S& s, double h) noexcept {
+  on_all_blocks(s, [h](const DofBlock& b) { kick(b, h); });
 }
 
 template <class S>
 void kick_drift_all(S& s, double h, double dt) noexcept {
-  const auto& blocks = s.dof_blocks();
-  const std::span<const DofBlock> bs(blocks);
-  if (total_dofs(bs) < parallel_dofs) {
-    for (const DofBlock& b : bs) kick_drift(b, h, dt);
-    return;
-  }
-  VDEM_PRAGMA_THREADS(omp parallel)
-  for (const DofBlock& b : bs) kick_drift(b, h, dt);
+  on_all_blocks(s, [h, dt](const DofBlock& b) { kick_drift(b, h, dt); });
 }
 
 }  // namespace vdem::integrators

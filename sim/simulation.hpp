@@ -29,7 +29,6 @@
 #include "contact/model.hpp"
 #include "contact/pair_batch.hpp"
 #include "error.hpp"
-#include "integrators/block_ops.hpp"
 #include "integrators/system.hpp"
 #include "kernels/geometry.hpp"
 #include "kernels/neighbor_grid.hpp"
@@ -167,22 +166,12 @@ class Simulation {
 #pragma omp single
     {
       shared_error_ = nullptr;
-      try {
-        prepare_evaluation(t);
-      } catch (...) {
-        shared_error_ = std::current_exception();
-      }
+      keep_error(shared_error_, [&] { prepare_evaluation(t); });
     }
     if (shared_error_) return false;
     evaluate_contacts(t);
 #pragma omp single
-    {
-      try {
-        finish_contacts();
-      } catch (...) {
-        shared_error_ = std::current_exception();
-      }
-    }
+    keep_error(shared_error_, [&] { finish_contacts(); });
     if (shared_error_) return false;
     if (c_.local_damping > 0) damp();
     return true;
@@ -521,6 +510,17 @@ class Simulation {
       d.rolling += Model::RollingLaw::stored_energy(prm.rolling, h.rolling, r_eff);
   }
 
+  // Run f, keeping an exception it throws in `error` (an exception may not leave a parallel
+  // region or a work-sharing construct).
+  template <class F>
+  static void keep_error(std::exception_ptr& error, F&& f) noexcept {
+    try {
+      f();
+    } catch (...) {
+      error = std::current_exception();
+    }
+  }
+
   // The list check and rebuild, and the per-evaluation sizes (one thread).
   void prepare_evaluation(double t) {
     eval_time_ = t;
@@ -575,14 +575,10 @@ class Simulation {
       summary[ch] = evaluate_pairs<PairModel>(coeff, dt, view, radii, pp, h, next, load, ch * chunk,
                                               std::min(np, (ch + 1) * chunk));
 #pragma omp single nowait
-    {
-      try {
-        wall_loop();
-        punch_loop(t);
-      } catch (...) {
-        side_error_ = std::current_exception();
-      }
-    }
+    keep_error(side_error_, [&] {
+      wall_loop();
+      punch_loop(t);
+    });
 #pragma omp barrier
 #pragma omp for schedule(static)
     for (std::size_t k = 0; k < n; ++k) {
