@@ -34,7 +34,7 @@ struct VelocityVerlet {
       // the threads exactly as kick_drift_all and kick_all do, so the result is the same.
       const auto& blocks = s.dof_blocks();
       const std::span<const DofBlock> bs(blocks);
-      VDEM_PRAGMA_THREADS(omp parallel) {
+      auto whole_step = [&] {
         for (const DofBlock& b : bs) integrators::kick_drift(b, 0.5 * dt, dt);
         VDEM_PRAGMA_THREADS(omp barrier)
         if (s.compute_forces_shared(t + dt)) {
@@ -42,6 +42,12 @@ struct VelocityVerlet {
           s.commit();
           for (const DofBlock& b : bs) integrators::kick(b, 0.5 * dt);
         }
+      };
+      if (several_threads()) {
+        VDEM_PRAGMA_THREADS(omp parallel)
+        whole_step();
+      } else {
+        whole_step();  // the same code on this thread, no team
       }
       s.rethrow_shared_failure();
     } else {

@@ -17,3 +17,23 @@
 #else
 #define VDEM_PRAGMA_THREADS(x)
 #endif
+
+#if defined(_OPENMP)
+#include <omp.h>
+#endif
+
+namespace vdem {
+
+// Whether a parallel region opened here would have more than one thread. With one, callers run
+// the region's body directly (its orphaned barriers and single blocks then cost nothing): with
+// GCC's libgomp even a one-thread team's barrier makes a futex system call, seven per velocity
+// Verlet step (strace of `vdem run --threads 1`, docs/performance.md).
+[[nodiscard]] inline bool several_threads() noexcept {
+#if defined(_OPENMP)
+  return omp_get_max_threads() > 1;
+#else
+  return false;
+#endif
+}
+
+}  // namespace vdem

@@ -32,6 +32,7 @@
 #include "integrators/system.hpp"
 #include "kernels/geometry.hpp"
 #include "kernels/neighbor_grid.hpp"
+#include "kernels/openmp.hpp"
 #include "particles.hpp"
 
 namespace vdem {
@@ -138,8 +139,12 @@ class Simulation {
   [[nodiscard]] std::span<const DofBlock> dof_blocks() const noexcept { return blocks_; }
 
   void compute_forces(double t) {
+    if (several_threads()) {
 #pragma omp parallel
-    (void)compute_forces_shared(t);
+      (void)compute_forces_shared(t);
+    } else {
+      (void)compute_forces_shared(t);  // no team: its barriers and single blocks cost nothing
+    }
     rethrow_shared_failure();
   }
 
