@@ -32,13 +32,27 @@
 
 namespace vdem {
 
-// Particle arrays as the pair kernel reads them (all of length >= the largest index).
+// Position and velocity of one particle, packed so that one 32-byte load brings all four: the
+// pair kernel's copy then takes x_i - x_j, y_i - y_j, vx_i - vx_j and vy_i - vy_j with one
+// vector subtraction per pair and transposes four pairs at a time (pack_kinematics fills it from
+// the structure-of-arrays particle data before each evaluation).
+struct alignas(32) PackedKinematics {
+  double x, y;    // [L]
+  double vx, vy;  // [L/T]
+};
+
+// out[k] = {x[k], y[k], vx[k], vy[k]} for k in [begin, end).
+inline void pack_kinematics(const double* __restrict x, const double* __restrict y,
+                            const double* __restrict vx, const double* __restrict vy,
+                            std::size_t begin, std::size_t end,
+                            PackedKinematics* __restrict out) noexcept {
+  for (std::size_t k = begin; k < end; ++k) out[k] = {x[k], y[k], vx[k], vy[k]};
+}
+
+// Particle data as the pair kernel reads them (all of length >= the largest index).
 struct PairParticles {
-  const double* x;      // [L]
-  const double* y;      // [L]
-  const double* vx;     // [L/T]
-  const double* vy;     // [L/T]
-  const double* omega;  // [1/T]
+  const PackedKinematics* xv;  // positions and velocities (pack_kinematics)
+  const double* omega;         // [1/T]
 };
 
 // The radii of each pair, indexed by pair like the loads: they change only when the list does,
@@ -81,9 +95,12 @@ struct PairLoads {
 
 namespace detail {
 
-// A block of pairs' inputs, copied to contiguous arrays (L1-resident: 8 KB) so that the law
-// arithmetic runs on whole vectors. The copy is scalar on purpose: on the machines measured
-// (docs/performance.md) eight-wide gathers cost more than the loads they replace.
+// A block of pairs' inputs, copied to contiguous arrays (L1-resident: 6 KB) so that the law
+// arithmetic runs on whole vectors. The copy is not left to the vectoriser on purpose: on the
+// machines measured (docs/performance.md) eight-wide gathers cost more than the loads they
+// replace. With GCC or Clang it loads each side's packed record whole, subtracts, and transposes
+// four pairs into four vector stores; the subtraction is the same per component, so the block is
+// bitwise that of the scalar copy, which takes the rest (and everything with other compilers).
 inline constexpr std::size_t pair_block = 128;
 struct alignas(64) PairBlock {
   double dx[pair_block], dy[pair_block];    // [L] x_i - x_j
@@ -91,19 +108,63 @@ struct alignas(64) PairBlock {
   double wi[pair_block], wj[pair_block];    // [1/T]
 };
 
+#if defined(__GNUC__)
+typedef double Double4 __attribute__((vector_size(32)));
+typedef long long Index4 __attribute__((vector_size(32)));
+#if defined(__clang__)
+#define VDEM_SHUFFLE4(a, b, i0, i1, i2, i3) __builtin_shufflevector(a, b, i0, i1, i2, i3)
+#else
+#define VDEM_SHUFFLE4(a, b, i0, i1, i2, i3) __builtin_shuffle(a, b, Index4{i0, i1, i2, i3})
+#endif
+#endif
+
 [[gnu::noinline, gnu::optimize("no-tree-vectorize")]] inline void load_pair_block(
     const PairParticles& p, const PairIndex* __restrict pairs, std::size_t n,
     PairBlock& __restrict b) noexcept {
-  for (std::size_t m = 0; m < n; ++m) {
-    const std::uint32_t i = pairs[m].i, j = pairs[m].j;
-    b.dx[m] = p.x[i] - p.x[j];
-    b.dy[m] = p.y[i] - p.y[j];
-    b.dvx[m] = p.vx[i] - p.vx[j];
-    b.dvy[m] = p.vy[i] - p.vy[j];
-    b.wi[m] = p.omega[i];
-    b.wj[m] = p.omega[j];
+  std::size_t m = 0;
+  const PackedKinematics* __restrict xv = p.xv;
+  const double* __restrict w = p.omega;
+#if defined(__GNUC__)
+  static_assert(sizeof(PackedKinematics) == sizeof(Double4) &&
+                alignof(PackedKinematics) == alignof(Double4));
+  auto at = [xv](std::uint32_t k) {
+    Double4 v;
+    __builtin_memcpy(&v, xv + k, sizeof v);  // one aligned 32-byte load
+    return v;
+  };
+  auto store = [](double* to, Double4 v) { __builtin_memcpy(to, &v, sizeof v); };
+  for (; m + 4 <= n; m += 4) {
+    // d_k = (dx, dy, dvx, dvy) of pair m + k; then rows to columns.
+    const Double4 d0 = at(pairs[m].i) - at(pairs[m].j);
+    const Double4 d1 = at(pairs[m + 1].i) - at(pairs[m + 1].j);
+    const Double4 d2 = at(pairs[m + 2].i) - at(pairs[m + 2].j);
+    const Double4 d3 = at(pairs[m + 3].i) - at(pairs[m + 3].j);
+    const Double4 even01 = VDEM_SHUFFLE4(d0, d1, 0, 4, 2, 6);  // dx0 dx1 dvx0 dvx1
+    const Double4 odd01 = VDEM_SHUFFLE4(d0, d1, 1, 5, 3, 7);   // dy0 dy1 dvy0 dvy1
+    const Double4 even23 = VDEM_SHUFFLE4(d2, d3, 0, 4, 2, 6);
+    const Double4 odd23 = VDEM_SHUFFLE4(d2, d3, 1, 5, 3, 7);
+    store(b.dx + m, VDEM_SHUFFLE4(even01, even23, 0, 1, 4, 5));
+    store(b.dvx + m, VDEM_SHUFFLE4(even01, even23, 2, 3, 6, 7));
+    store(b.dy + m, VDEM_SHUFFLE4(odd01, odd23, 0, 1, 4, 5));
+    store(b.dvy + m, VDEM_SHUFFLE4(odd01, odd23, 2, 3, 6, 7));
+    for (std::size_t q = m; q < m + 4; ++q) {
+      b.wi[q] = w[pairs[q].i];
+      b.wj[q] = w[pairs[q].j];
+    }
+  }
+#endif
+  for (; m < n; ++m) {
+    const PackedKinematics& a = xv[pairs[m].i];
+    const PackedKinematics& c = xv[pairs[m].j];
+    b.dx[m] = a.x - c.x;
+    b.dy[m] = a.y - c.y;
+    b.dvx[m] = a.vx - c.vx;
+    b.dvy[m] = a.vy - c.vy;
+    b.wi[m] = w[pairs[m].i];
+    b.wj[m] = w[pairs[m].j];
   }
 }
+#undef VDEM_SHUFFLE4
 
 template <class Model>
 inline void evaluate_pair_block(const typename Model::Coefficients& c, double dt,

@@ -127,6 +127,7 @@ class Simulation {
     blocks_[1] = {p_.y.data(), p_.vy.data(), p_.inv_mass.data(), p_.fy.data(), p_.size()};
     blocks_[2] = {p_.angle.data(), p_.omega.data(), p_.inv_inertia.data(), p_.torque.data(),
                   p_.size()};
+    packed_.resize(p_.size());
     weight_x_.resize(p_.size());
     weight_y_.resize(p_.size());
     for (std::size_t k = 0; k < p_.size(); ++k) {
@@ -154,15 +155,17 @@ class Simulation {
   // complete); outside a region one thread does all of it. An error is kept, not thrown out of
   // the region: every thread gets false, and rethrow_shared_failure() throws it afterwards.
   [[nodiscard]] bool compute_forces_shared(double t) {
-    // The list check, each thread on its share of the particles (the kicks' static partition,
-    // so the positions it reads are the ones it has just moved).
+    // The pair kernel's packed kinematics and the list check, each thread on its share of the
+    // particles (the kicks' static partition, so the data it reads are those it has just moved).
     {
       const std::size_t n = p_.size();
       const auto threads = std::size_t(omp_get_num_threads());
       const auto me = std::size_t(omp_get_thread_num());
       const double travel = punch_travel_since_build(t);
-      if (!rebuild_next_ &&
-          nb_.needs_rebuild(p_.x, p_.y, travel, n * me / threads, n * (me + 1) / threads)) {
+      const std::size_t begin = n * me / threads, end = n * (me + 1) / threads;
+      pack_kinematics(p_.x.data(), p_.y.data(), p_.vx.data(), p_.vy.data(), begin, end,
+                      packed_.data());
+      if (!rebuild_next_ && nb_.needs_rebuild(p_.x, p_.y, travel, begin, end)) {
 #pragma omp atomic write
         moved_ = true;
       }
@@ -554,7 +557,7 @@ class Simulation {
     const auto pairs = nb_.pairs();
     const std::size_t np = pairs.size(), n = p_.size();
     const std::size_t nchunks = chunk_summary_.size();
-    const PairParticles view{p_.x.data(), p_.y.data(), p_.vx.data(), p_.vy.data(), p_.omega.data()};
+    const PairParticles view{packed_.data(), p_.omega.data()};
     const PairRadii radii{pair_ri_.data(), pair_rj_.data(), pair_r_eff_.data()};
     const auto& coeff = pair_coeff_;
     const double dt = c_.dt;
@@ -809,6 +812,7 @@ class Simulation {
   Config c_;
   std::array<DofBlock, 3> blocks_{};
   std::vector<double> weight_x_, weight_y_;  // [F] m g per particle
+  std::vector<PackedKinematics> packed_;     // x, y, vx, vy for the pair kernel (each evaluation)
 
   VerletNeighbors nb_;
   std::vector<PairIndex> old_pairs_;

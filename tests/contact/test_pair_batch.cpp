@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <vector>
 
 #include "contact/model.hpp"
@@ -32,9 +33,12 @@ using testing::uniform;
 struct Scene {
   std::vector<double> x, y, vx, vy, omega, radius;
   std::vector<PairIndex> pairs;
-  mutable std::vector<double> ri, rj, r_eff;  // per pair, laid out by radii()
+  mutable std::vector<double> ri, rj, r_eff;     // per pair, laid out by radii()
+  mutable std::vector<PackedKinematics> packed;  // laid out by view()
   [[nodiscard]] PairParticles view() const {
-    return {x.data(), y.data(), vx.data(), vy.data(), omega.data()};
+    packed.resize(x.size());
+    pack_kinematics(x.data(), y.data(), vx.data(), vy.data(), 0, x.size(), packed.data());
+    return {packed.data(), omega.data()};
   }
   [[nodiscard]] PairRadii radii() const {
     pair_radii(radius.data(), pairs.data(), pairs.size(), ri, rj, r_eff);
@@ -165,6 +169,26 @@ RC_GTEST_PROP(PairBatch, FrictionlessModelMatchesTheComposedKernels, ()) {
 }
 
 // A range [begin, end) evaluates exactly those pairs and leaves every other slot untouched.
+// The block copy (four pairs at a time from the packed records, then the rest one by one) gives
+// exactly the differences and rates a plain scalar copy gives: the same subtraction per component.
+RC_GTEST_PROP(PairBatch, BlockCopyIsThePlainDifferenceBitwise, ()) {
+  const std::size_t n = *rc::gen::inRange<std::size_t>(1, detail::pair_block + 1);
+  const Scene s = random_scene(n);
+  std::vector<PairIndex> pairs = s.pairs;  // also pairs in any order, repeated particles
+  for (auto& q : pairs) q = {q.i, std::uint32_t(*rc::gen::inRange<std::size_t>(0, 2 * n))};
+  auto b = std::make_unique<detail::PairBlock>();
+  detail::load_pair_block(s.view(), pairs.data(), n, *b);
+  for (std::size_t m = 0; m < n; ++m) {
+    const std::uint32_t i = pairs[m].i, j = pairs[m].j;
+    RC_ASSERT(b->dx[m] == s.x[i] - s.x[j]);
+    RC_ASSERT(b->dy[m] == s.y[i] - s.y[j]);
+    RC_ASSERT(b->dvx[m] == s.vx[i] - s.vx[j]);
+    RC_ASSERT(b->dvy[m] == s.vy[i] - s.vy[j]);
+    RC_ASSERT(b->wi[m] == s.omega[i]);
+    RC_ASSERT(b->wj[m] == s.omega[j]);
+  }
+}
+
 TEST(PairBatch, EvaluatesOnlyItsRange) {
   Scene s;
   for (int k = 0; k < 4; ++k) {
@@ -192,7 +216,7 @@ TEST(PairBatch, EvaluatesOnlyItsRange) {
 
 // Coincident centres in contact are counted, not hidden.
 TEST(PairBatch, CountsCoincidentCentres) {
-  Scene s{{1, 1}, {2, 2}, {0, 0}, {0, 0}, {0, 0}, {0.5, 0.5}, {{0, 1}}, {}, {}, {}};
+  Scene s{{1, 1}, {2, 2}, {0, 0}, {0, 0}, {0, 0}, {0.5, 0.5}, {{0, 1}}, {}, {}, {}, {}};
   const auto c = NoRollingModel::prepare({{1e3, 2}, {1e3, 0.5}, {}});
   std::vector<NoRollingModel::History> h(1), next(1);
   std::vector<double> slots(4);
