@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "../kernels/branchless.hpp"
+#include "../kernels/double4.hpp"
 #include "../kernels/neighbor_grid.hpp"
 #include "../kernels/openmp.hpp"
 #include "model.hpp"
@@ -108,45 +109,30 @@ struct alignas(64) PairBlock {
   double wi[pair_block], wj[pair_block];    // [1/T]
 };
 
-#if defined(__GNUC__)
-typedef double Double4 __attribute__((vector_size(32)));
-typedef long long Index4 __attribute__((vector_size(32)));
-#if defined(__clang__)
-#define VDEM_SHUFFLE4(a, b, i0, i1, i2, i3) __builtin_shufflevector(a, b, i0, i1, i2, i3)
-#else
-#define VDEM_SHUFFLE4(a, b, i0, i1, i2, i3) __builtin_shuffle(a, b, Index4{i0, i1, i2, i3})
-#endif
-#endif
-
 [[gnu::noinline, gnu::optimize("no-tree-vectorize")]] inline void load_pair_block(
     const PairParticles& p, const PairIndex* __restrict pairs, std::size_t n,
     PairBlock& __restrict b) noexcept {
   std::size_t m = 0;
   const PackedKinematics* __restrict xv = p.xv;
   const double* __restrict w = p.omega;
-#if defined(__GNUC__)
-  static_assert(sizeof(PackedKinematics) == sizeof(Double4) &&
-                alignof(PackedKinematics) == alignof(Double4));
-  auto at = [xv](std::uint32_t k) {
-    Double4 v;
-    __builtin_memcpy(&v, xv + k, sizeof v);  // one aligned 32-byte load
-    return v;
-  };
-  auto store = [](double* to, Double4 v) { __builtin_memcpy(to, &v, sizeof v); };
+#if VDEM_HAVE_DOUBLE4
+  using simd4::Double4, simd4::shuffle;
+  static_assert(sizeof(PackedKinematics) == sizeof(Double4));
+  auto at = [xv](std::uint32_t k) { return simd4::load(xv + k); };  // aligned: one load
   for (; m + 4 <= n; m += 4) {
     // d_k = (dx, dy, dvx, dvy) of pair m + k; then rows to columns.
     const Double4 d0 = at(pairs[m].i) - at(pairs[m].j);
     const Double4 d1 = at(pairs[m + 1].i) - at(pairs[m + 1].j);
     const Double4 d2 = at(pairs[m + 2].i) - at(pairs[m + 2].j);
     const Double4 d3 = at(pairs[m + 3].i) - at(pairs[m + 3].j);
-    const Double4 even01 = VDEM_SHUFFLE4(d0, d1, 0, 4, 2, 6);  // dx0 dx1 dvx0 dvx1
-    const Double4 odd01 = VDEM_SHUFFLE4(d0, d1, 1, 5, 3, 7);   // dy0 dy1 dvy0 dvy1
-    const Double4 even23 = VDEM_SHUFFLE4(d2, d3, 0, 4, 2, 6);
-    const Double4 odd23 = VDEM_SHUFFLE4(d2, d3, 1, 5, 3, 7);
-    store(b.dx + m, VDEM_SHUFFLE4(even01, even23, 0, 1, 4, 5));
-    store(b.dvx + m, VDEM_SHUFFLE4(even01, even23, 2, 3, 6, 7));
-    store(b.dy + m, VDEM_SHUFFLE4(odd01, odd23, 0, 1, 4, 5));
-    store(b.dvy + m, VDEM_SHUFFLE4(odd01, odd23, 2, 3, 6, 7));
+    const Double4 even01 = shuffle<0, 4, 2, 6>(d0, d1);  // dx0 dx1 dvx0 dvx1
+    const Double4 odd01 = shuffle<1, 5, 3, 7>(d0, d1);   // dy0 dy1 dvy0 dvy1
+    const Double4 even23 = shuffle<0, 4, 2, 6>(d2, d3);
+    const Double4 odd23 = shuffle<1, 5, 3, 7>(d2, d3);
+    simd4::store(b.dx + m, shuffle<0, 1, 4, 5>(even01, even23));
+    simd4::store(b.dvx + m, shuffle<2, 3, 6, 7>(even01, even23));
+    simd4::store(b.dy + m, shuffle<0, 1, 4, 5>(odd01, odd23));
+    simd4::store(b.dvy + m, shuffle<2, 3, 6, 7>(odd01, odd23));
     for (std::size_t q = m; q < m + 4; ++q) {
       b.wi[q] = w[pairs[q].i];
       b.wj[q] = w[pairs[q].j];
@@ -164,7 +150,6 @@ typedef long long Index4 __attribute__((vector_size(32)));
     b.wj[m] = w[pairs[m].j];
   }
 }
-#undef VDEM_SHUFFLE4
 
 template <class Model>
 inline void evaluate_pair_block(const typename Model::Coefficients& c, double dt,
@@ -259,6 +244,72 @@ template <class Model>
     detail::evaluate_pair_block<Model>(c, dt, block, rb, n, h + base, next + base, at, sum);
   }
   return sum;
+}
+
+// Which pairs each particle gathers, for a list sorted by (i, j): particle k is j in pairs
+// j_pair[j_offset[k] .. j_offset[k + 1]) (increasing) and i in the contiguous pairs
+// [i_first[k], i_first[k + 1]). The j-side pairs (i < k) all precede the i-side ones, so summing
+// the j side then the i side is summing in pair order.
+struct PairAdjacency {
+  std::vector<std::uint32_t> j_offset, j_pair, i_first;
+  // false if the list is not sorted by (i, j) (nothing is built then).
+  [[nodiscard]] bool build(const PairIndex* pairs, std::size_t n_pairs, std::size_t n) {
+    for (std::size_t k = 1; k < n_pairs; ++k)
+      if (!(pairs[k - 1] < pairs[k])) return false;
+    j_offset.assign(n + 1, 0);
+    i_first.assign(n + 1, 0);
+    for (std::size_t k = 0; k < n_pairs; ++k) ++j_offset[pairs[k].j + 1], ++i_first[pairs[k].i + 1];
+    for (std::size_t k = 0; k < n; ++k) {
+      j_offset[k + 1] += j_offset[k];
+      i_first[k + 1] += i_first[k];
+    }
+    j_pair.resize(n_pairs);
+    std::vector<std::uint32_t> fill(j_offset.begin(), j_offset.end() - 1);
+    for (std::size_t k = 0; k < n_pairs; ++k) j_pair[fill[pairs[k].j]++] = std::uint32_t(k);
+    return true;
+  }
+};
+
+// The gather: for each particle k in [begin, end), start values fx0[k], fy0[k] (and torque 0)
+// plus its pairs' loads in pair order, written to fx, fy, torque. j takes minus the force (an
+// exact negation) and torque_j; i takes the force and torque_i. Each particle's sums are in the
+// same order for any range, so any partition among threads gives the same bits. Returns false
+// if any result is not finite.
+[[nodiscard]] inline bool gather_pair_loads(const PairAdjacency& adj, const PairLoads& load,
+                                            const double* fx0, const double* fy0, std::size_t begin,
+                                            std::size_t end, double* fx, double* fy,
+                                            double* torque) noexcept {
+  const std::uint32_t* __restrict j_offset = adj.j_offset.data();
+  const std::uint32_t* __restrict j_pair = adj.j_pair.data();
+  const std::uint32_t* __restrict i_first = adj.i_first.data();
+  const double* __restrict lfx = load.fx;
+  const double* __restrict lfy = load.fy;
+  const double* __restrict lti = load.torque_i;
+  const double* __restrict ltj = load.torque_j;
+  bool finite = true;
+  for (std::size_t k = begin; k < end; ++k) {
+    double sx = fx0[k], sy = fy0[k], st = 0;
+    // Not unrolled: the lists are a few pairs long, and GCC's unrolled versions of such short
+    // loops measured slower (docs/performance.md).
+#pragma GCC unroll 1
+    for (std::uint32_t e = j_offset[k]; e < j_offset[k + 1]; ++e) {
+      const std::uint32_t q = j_pair[e];
+      sx -= lfx[q];
+      sy -= lfy[q];
+      st += ltj[q];
+    }
+#pragma GCC unroll 1
+    for (std::uint32_t q = i_first[k]; q < i_first[k + 1]; ++q) {
+      sx += lfx[q];
+      sy += lfy[q];
+      st += lti[q];
+    }
+    fx[k] = sx;
+    fy[k] = sy;
+    torque[k] = st;
+    finite &= std::isfinite(sx + sy + st);  // inf - inf is NaN: never missed
+  }
+  return finite;
 }
 
 }  // namespace vdem

@@ -433,24 +433,9 @@ class Simulation {
     old_pairs_.assign(pairs.begin(), pairs.end());
     for (auto* a : {&load_fx_, &load_fy_, &load_ti_, &load_tj_}) a->assign(pairs.size(), 0.0);
     pair_radii(p_.radius.data(), pairs.data(), pairs.size(), pair_ri_, pair_rj_, pair_r_eff_);
-    // Gather lists. The list is sorted by (i, j), so for particle k the pairs where it is j
-    // (i < k) all precede those where it is i, and the latter are contiguous: summing j-side then
-    // i-side is summing in pair order.
     const std::size_t n = p_.size();
-    j_offset_.assign(n + 1, 0);
-    i_first_.assign(n + 1, 0);
-    for (const PairIndex& q : pairs) ++j_offset_[q.j + 1], ++i_first_[q.i + 1];
-    for (std::size_t k = 0; k < n; ++k) {
-      j_offset_[k + 1] += j_offset_[k];
-      i_first_[k + 1] += i_first_[k];
-    }
-    j_pair_.resize(pairs.size());
-    std::vector<std::uint32_t> fill(j_offset_.begin(), j_offset_.end() - 1);
-    for (std::size_t k = 0; k < pairs.size(); ++k) {
-      if (k > 0 && !(pairs[k - 1] < pairs[k]))
-        throw Error("internal: the neighbour list is not sorted by (i, j)");
-      j_pair_[fill[pairs[k].j]++] = std::uint32_t(k);
-    }
+    if (!adjacency_.build(pairs.data(), pairs.size(), n))
+      throw Error("internal: the neighbour list is not sorted by (i, j)");
     // Walls: particles within R + skin of a wall line are candidates; history keyed by
     // (particle, wall) follows them.
     std::vector<WallCandidate> wc;
@@ -566,18 +551,6 @@ class Simulation {
     auto* next = pair_next_.data();
     const PairLoads load{load_fx_.data(), load_fy_.data(), load_ti_.data(), load_tj_.data()};
     PairBatchSummary* summary = chunk_summary_.data();
-    const std::uint32_t* j_offset = j_offset_.data();
-    const std::uint32_t* j_pair = j_pair_.data();
-    const std::uint32_t* i_first = i_first_.data();
-    const double* lfx = load.fx;
-    const double* lfy = load.fy;
-    const double* lti = load.torque_i;
-    const double* ltj = load.torque_j;
-    double* fx_out = p_.fx.data();
-    double* fy_out = p_.fy.data();
-    double* tq_out = p_.torque.data();
-    const double* wx = weight_x_.data();
-    const double* wy = weight_y_.data();
 #pragma omp for schedule(static) nowait
     for (std::size_t ch = 0; ch < nchunks; ++ch)
       summary[ch] = evaluate_pairs<PairModel>(coeff, dt, view, radii, pp, h, next, load, ch * chunk,
@@ -588,34 +561,15 @@ class Simulation {
       punch_loop(t);
     });
 #pragma omp barrier
-#pragma omp for schedule(static)
-    for (std::size_t k = 0; k < n; ++k) {
-      double fx = wx[k], fy = wy[k], tq = 0;
-      // In pair order: the pairs where k is j (their i < k: listed first), then those where k
-      // is i (contiguous in the list). j takes minus the force, an exact negation, and its
-      // own torque. Not unrolled: the lists are a few pairs long, and GCC's unrolled versions
-      // of such short loops measured slower (docs/performance.md).
-#pragma GCC unroll 1
-      for (std::uint32_t e = j_offset[k]; e < j_offset[k + 1]; ++e) {
-        const std::uint32_t q = j_pair[e];
-        fx -= lfx[q];
-        fy -= lfy[q];
-        tq += ltj[q];
-      }
-#pragma GCC unroll 1
-      for (std::uint32_t q = i_first[k]; q < i_first[k + 1]; ++q) {
-        fx += lfx[q];
-        fy += lfy[q];
-        tq += lti[q];
-      }
-      fx_out[k] = fx;
-      fy_out[k] = fy;
-      tq_out[k] = tq;
-      if (!std::isfinite(fx + fy + tq)) {  // inf - inf is NaN: never missed
+    // The gather, each thread on its share of the particles (the kicks' static partition).
+    const auto threads = std::size_t(omp_get_num_threads());
+    const auto me = std::size_t(omp_get_thread_num());
+    if (!gather_pair_loads(adjacency_, load, weight_x_.data(), weight_y_.data(), n * me / threads,
+                           n * (me + 1) / threads, p_.fx.data(), p_.fy.data(), p_.torque.data())) {
 #pragma omp atomic write
-        non_finite_ = true;
-      }
+      non_finite_ = true;
     }
+#pragma omp barrier
   }
 
   // After the gather (one thread): the chunk summaries in fixed order, the checks, the side loads
@@ -821,9 +775,7 @@ class Simulation {
   std::vector<typename PairModel::History> pair_history_, pair_next_;
   std::vector<double> load_fx_, load_fy_, load_ti_, load_tj_;  // per pair: PairLoads
   std::vector<double> pair_ri_, pair_rj_, pair_r_eff_;         // per pair: PairRadii
-  // Gather order: particle k's pairs as j are j_pair_[j_offset_[k] .. j_offset_[k+1]) (increasing),
-  // its pairs as i are the pair indices [i_first_[k], i_first_[k+1]) (pairs are sorted by i).
-  std::vector<std::uint32_t> j_offset_, j_pair_, i_first_;
+  PairAdjacency adjacency_;                                    // which pairs each particle gathers
 
   std::vector<WallCandidate> wall_cand_;
   std::vector<typename WallModel::History> wall_history_, wall_next_;

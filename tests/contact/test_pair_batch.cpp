@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -225,6 +226,55 @@ TEST(PairBatch, CountsCoincidentCentres) {
                                                   h.data(), next.data(), load, 0, 1);
   EXPECT_EQ(sum.coincident, 1u);
   EXPECT_EQ(sum.contacts, 1u);
+}
+
+// The gather against a brute-force scatter: every pair, in list order, adds its load to i and
+// minus its force and its torque_j to j. Both sum each particle's terms in pair order, so the
+// results are equal bitwise, for any split of the particles into ranges.
+RC_GTEST_PROP(PairBatch, GatherIsTheScatterInPairOrderBitwise, ()) {
+  const auto n = *rc::gen::inRange<std::size_t>(1, 60);
+  std::vector<PairIndex> pairs;
+  for (std::uint32_t i = 0; i < n; ++i)
+    for (std::uint32_t j = i + 1; j < n; ++j)
+      if (*rc::gen::inRange(0, 4) == 0) pairs.push_back({i, j});
+  const std::size_t np = pairs.size();
+  std::vector<double> slots(4 * np);
+  for (double& v : slots) v = uniform(-9, 9);
+  const PairLoads load{slots.data(), slots.data() + np, slots.data() + 2 * np,
+                       slots.data() + 3 * np};
+  std::vector<double> fx0(n), fy0(n);
+  for (std::size_t k = 0; k < n; ++k) fx0[k] = uniform(-1, 1), fy0[k] = uniform(-1, 1);
+  std::vector<double> want_x = fx0, want_y = fy0, want_t(n, 0.0);
+  for (std::size_t q = 0; q < np; ++q) {
+    const auto [i, j] = pairs[q];
+    want_x[i] += load.fx[q], want_y[i] += load.fy[q], want_t[i] += load.torque_i[q];
+    want_x[j] -= load.fx[q], want_y[j] -= load.fy[q], want_t[j] += load.torque_j[q];
+  }
+  PairAdjacency adj;
+  RC_ASSERT(adj.build(pairs.data(), np, n));
+  std::vector<double> fx(n, -7), fy(n, -7), tq(n, -7);
+  const std::size_t split = *rc::gen::inRange<std::size_t>(0, n + 1);
+  RC_ASSERT(gather_pair_loads(adj, load, fx0.data(), fy0.data(), 0, split, fx.data(), fy.data(),
+                              tq.data()));
+  RC_ASSERT(gather_pair_loads(adj, load, fx0.data(), fy0.data(), split, n, fx.data(), fy.data(),
+                              tq.data()));
+  for (std::size_t k = 0; k < n; ++k) {
+    RC_ASSERT(fx[k] == want_x[k]);
+    RC_ASSERT(fy[k] == want_y[k]);
+    RC_ASSERT(tq[k] == want_t[k]);
+  }
+  if (np > 0) {  // a non-finite load is reported by the range that holds its particle
+    load.torque_j[0] = std::numeric_limits<double>::infinity();
+    const std::uint32_t j = pairs[0].j;
+    RC_ASSERT(!gather_pair_loads(adj, load, fx0.data(), fy0.data(), j, j + 1, fx.data(), fy.data(),
+                                 tq.data()));
+  }
+}
+
+TEST(PairBatch, AdjacencyRefusesAnUnsortedList) {
+  const std::vector<PairIndex> pairs = {{0, 2}, {0, 1}};
+  PairAdjacency adj;
+  EXPECT_FALSE(adj.build(pairs.data(), pairs.size(), 3));
 }
 
 }  // namespace
