@@ -439,17 +439,52 @@ RunSummary run_with(const Scene& s, const RunOptions& o, Particles p, const std:
   const auto every_checkpoint =
       checkpoints ? std::max<std::size_t>(1, std::size_t(std::llround(s.checkpoint_every / dt)))
                   : std::size_t(0);
-  // The state after the last completed step, written if the next one runs away. Copying the six
-  // kinematic arrays is a few memcpy per step beside the contact loop.
-  Particles good;
-  good.id = sim.particles().id;
+  // The state after the last completed step is written if the next one runs away. Rather than
+  // copying the kinematics before every step (3.4 % of a run, docs/performance.md), the run
+  // keeps a restart point every `restart_every` steps and, on a failure, replays from it to the
+  // last good step: the replay is the resume path (same lists, history and forces; the run
+  // rebuilds its lists at each restart point as it does at a checkpoint), so it reproduces the
+  // run bitwise. Gear keeps private derivatives a restart point does not hold: with it the
+  // kinematics are still copied before every step.
+  constexpr std::size_t restart_every = 1000;
+  const bool replayable = s.integrator != IntegratorKind::gear;
+  struct Restart {
+    std::size_t step = 0;
+    Particles particles;
+    std::vector<ContactHistoryRecord> history;
+    EnergyLedger ledger;
+  } restart;
+  auto keep_restart = [&] {
+    restart.step = step;
+    restart.particles = sim.particles();
+    // A resumed run has not placed its history yet: it waits for the first evaluation.
+    restart.history = step == first_step && ck ? ck->history : sim.export_history();
+    restart.ledger = sim.ledger();
+    sim.request_rebuild();
+  };
+  Particles good;  // Gear only: the kinematics before the step
   auto keep_good = [&good](const Particles& p) {
     good.x = p.x, good.y = p.y, good.angle = p.angle;
     good.vx = p.vx, good.vy = p.vy, good.omega = p.omega;
   };
+  // The last good state after `step` completed steps.
+  auto last_good = [&]() -> Particles {
+    if (!replayable) {
+      good.id = sim.particles().id;
+      return good;
+    }
+    Simulation<PM, WM> again(restart.particles, make_walls(s), punch, cfg);
+    again.restore(restart.history, restart.ledger, restart.step);
+    Stepper replay;
+    for (std::size_t k = restart.step; k < step; ++k) replay.step(again, double(k) * dt, dt);
+    return again.particles();
+  };
   try {
     while (step < total) {
-      keep_good(sim.particles());
+      if (!replayable)
+        keep_good(sim.particles());
+      else if (step == first_step || step % restart_every == 0)
+        keep_restart();  // the first, and every restart_every steps
       stepper.step(sim, double(step) * dt, dt);
       ++step;
       const double t = double(step) * dt;
@@ -504,8 +539,17 @@ RunSummary run_with(const Scene& s, const RunOptions& o, Particles p, const std:
     if (file.is_open()) {
       // Everything recorded stays, with the last good state (after `step` completed steps) as
       // the final frame, and the file is marked as failed.
-      if (std::int64_t(step) > obs.last_snapshot && !stop_signal.load())
-        obs.kinematics(good, std::int64_t(step), double(step) * dt, indentation(double(step) * dt));
+      if (std::int64_t(step) > obs.last_snapshot && !stop_signal.load()) {
+        Particles frame;
+        std::size_t at = step;
+        try {
+          frame = last_good();
+        } catch (const std::exception&) {  // not expected: the replay repeats good steps
+          frame = restart.particles, at = restart.step;
+        }
+        if (std::int64_t(at) > obs.last_snapshot)  // else the file already ends with it
+          obs.kinematics(frame, std::int64_t(at), double(at) * dt, indentation(double(at) * dt));
+      }
       (void)file.interrupt(e.what());
     }
     throw;

@@ -180,8 +180,9 @@ class RunawayRun : public ::testing::Test {
     std::error_code ec;
     fs::remove_all(dir_, ec);
   }
-  Scene scene() const {
-    const std::string text = R"(name = "sink"
+  // dt and the snapshot interval as the scene's text gives them.
+  Scene scene(const std::string& dt = "1e-4", const std::string& snapshot_every = "1e-3") const {
+    std::string text = R"(name = "sink"
 [particles]
 density = 0.2476
 [[particles.list]]
@@ -197,13 +198,15 @@ k_normal = 0.01
 k_tangential = 0.01
 friction = 0.0
 [run]
-dt = 1e-4
+dt = @dt
 duration = 1.0
 gravity = [0.0, -386.4]
 [output]
 observe_every = 1e-3
-snapshot_every = 1e-3
+snapshot_every = @snap
 )";
+    text.replace(text.find("@dt"), 3, dt);
+    text.replace(text.find("@snap"), 5, snapshot_every);
     std::ofstream((dir_ / "sink.toml").string()) << text;
     return load_scene((dir_ / "sink.toml").string());
   }
@@ -253,6 +256,44 @@ TEST_F(RunawayRun, LastGoodStateIsWritten) {
   const long failed = std::stol(status.substr(at + 16));
   ASSERT_FALSE(pos.step.empty());
   EXPECT_GE(pos.step.back(), failed - 1);
+}
+
+// The last good state is not copied before every step but replayed from the last restart point
+// (every 1000 steps, run.cpp): it must be the state the run had, bitwise. At dt = 5e-6 the disk
+// sinks for about 2,300 steps, so the replay starts from the restart point at step 2000. The
+// reference is the same run stopped after the last good step, whose final frame is its state.
+TEST_F(RunawayRun, LastGoodStateIsTheRunsStateBitwise) {
+  const Scene sc = scene("5e-6", "0");
+  auto failed_run = [&](const std::string& folder, std::size_t stop_after) {
+    RunOptions o;
+    o.output_folder = (dir_ / folder).string();
+    o.threads = 1;
+    o.stop_after_step = stop_after;
+    try {
+      (void)run_scene(sc, o);
+    } catch (const Error&) {
+    }
+    return h5::Reader::open((dir_ / folder / "sink.h5.part").string());
+  };
+  const h5::Reader failed = failed_run("failed", 0);
+  const std::string status = failed.attribute_string("/", "status");
+  const auto at = status.find("runaway at step ");
+  ASSERT_NE(at, std::string::npos) << status;
+  const long last_good = std::stol(status.substr(at + 16)) - 1;
+  ASSERT_GT(last_good, 2000) << "the replay would not start from a later restart point";
+  const h5::Reader stopped = failed_run("stopped", std::size_t(last_good));
+  for (const char* g : {"/particles/disks/position", "/particles/disks/velocity",
+                        "/particles/disks/omega", "/particles/disks/rotation"}) {
+    const h5::Series a = failed.read_series(g), b = stopped.read_series(g);
+    ASSERT_FALSE(a.step.empty()) << g;
+    ASSERT_FALSE(b.step.empty()) << g;
+    EXPECT_EQ(a.step.back(), last_good) << g;
+    EXPECT_EQ(b.step.back(), last_good) << g;
+    const std::size_t per = a.value.data.size() / a.step.size();
+    const std::vector<double> fa(a.value.data.end() - long(per), a.value.data.end());
+    const std::vector<double> fb(b.value.data.end() - long(per), b.value.data.end());
+    EXPECT_EQ(fa, fb) << g;  // bitwise: operator== on doubles
+  }
 }
 
 }  // namespace
