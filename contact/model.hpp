@@ -107,17 +107,21 @@ struct ContactModel {
   }
 
   // Energy held by a contact in history h at overlap `overlap` with effective radius r_eff.
-  [[nodiscard]] static StoredEnergy stored_energy(const Params& p, const History& h, double overlap,
-                                                  double r_eff) noexcept {
+  [[nodiscard]] static StoredEnergy stored_energy(const Coefficients& c, const History& h,
+                                                  double overlap, double r_eff) noexcept {
     StoredEnergy e;
     if (overlap > 0) {
-      const double f = Normal::evaluate(p.normal, h.normal, overlap).force;
-      e.normal = Normal::stored_energy(p.normal, f);
+      const double f = Normal::evaluate(c.normal, h.normal, overlap).force;
+      e.normal = Normal::stored_energy(c.normal, f);
     }
     if constexpr (has_tangential)
-      e.tangential = Tangential::stored_energy(p.tangential, h.tangential);
-    if constexpr (has_rolling) e.rolling = Rolling::stored_energy(p.rolling, h.rolling, r_eff);
+      e.tangential = Tangential::stored_energy(c.tangential, h.tangential);
+    if constexpr (has_rolling) e.rolling = Rolling::stored_energy(c.rolling, h.rolling, r_eff);
     return e;
+  }
+  [[nodiscard]] static StoredEnergy stored_energy(const Params& p, const History& h, double overlap,
+                                                  double r_eff) noexcept {
+    return stored_energy(prepare(p), h, overlap, r_eff);
   }
 };
 

@@ -35,10 +35,11 @@ struct HystereticNormal {
     double k_unload;   // K2 = E_r K1 [F/L]
     double residual;   // 1 - 1/E_r [-]: the K2 line through D meets zero force at residual D
     double half_loss;  // (1 - 1/E_r) K1 / 2 [F/L]: dissipation_at(D) = half_loss D^2
+    double half_inv_k_unload;  // 1 / (2 K2) [L/F]: stored_energy(f) = f^2 / (2 K2)
   };
   [[nodiscard]] static constexpr Coefficients prepare(const Params& p) noexcept {
     const double residual = 1 - 1 / p.unload_ratio;
-    return {p.k_load, p.k_unload(), residual, 0.5 * residual * p.k_load};
+    return {p.k_load, p.k_unload(), residual, 0.5 * residual * p.k_load, 0.5 / p.k_unload()};
   }
   struct State {
     double max_overlap = 0;  // D [L], largest overlap of this contact so far
@@ -75,8 +76,12 @@ struct HystereticNormal {
   }
 
   // Elastic energy recoverable from a contact carrying `force`: it unloads along K2.
+  [[nodiscard]] static constexpr double stored_energy(const Coefficients& c,
+                                                      double force) noexcept {
+    return force * force * c.half_inv_k_unload;
+  }
   [[nodiscard]] static constexpr double stored_energy(const Params& p, double force) noexcept {
-    return 0.5 * force * force / p.k_unload();
+    return stored_energy(prepare(p), force);
   }
 };
 

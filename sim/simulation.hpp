@@ -729,6 +729,10 @@ class Simulation {
     for (std::size_t k = 0; k < pairs.size(); ++k)
       if (const auto g = disk_disk(disk(pairs[k].i), disk(pairs[k].j)); g.in_contact())
         on_pair(k, g.k);
+    visit_touching_sides(on_wall, on_punch);
+  }
+  template <class OnWall, class OnPunch>
+  void visit_touching_sides(OnWall&& on_wall, OnPunch&& on_punch) const {
     for (std::size_t c = 0; c < wall_cand_.size(); ++c)
       if (const auto g = disk_half_plane(disk(wall_cand_[c].particle), walls_[wall_cand_[c].wall]);
           g.in_contact())
@@ -747,15 +751,25 @@ class Simulation {
       e.tangential += s.tangential;
       e.rolling += s.rolling;
     };
-    visit_touching(
-        [&](std::size_t k, const ContactKinematics& g) {
-          add(PairModel::stored_energy(c_.pair, pair_history_[k], g.overlap, g.r_eff));
+    // Pairs: only the overlap and R* are needed, not the whole contact geometry (the ledger
+    // runs every output interval: with disk_disk it cost 1.9 % of a run). The same test and
+    // overlap as disk_disk, R* from the per-pair table.
+    const auto pairs = nb_.pairs();
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
+      const std::uint32_t i = pairs[k].i, j = pairs[k].j;
+      const double dx = p_.x[i] - p_.x[j], dy = p_.y[i] - p_.y[j];
+      const double reach = pair_ri_[k] + pair_rj_[k];
+      const double dist2 = dx * dx + dy * dy;
+      if (dist2 < reach * reach && dist2 > 0)
+        add(PairModel::stored_energy(pair_coeff_, pair_history_[k], reach - std::sqrt(dist2),
+                                     pair_r_eff_[k]));
+    }
+    visit_touching_sides(
+        [&](std::size_t c, const ContactKinematics& g) {
+          add(WallModel::stored_energy(wall_coeff_, wall_history_[c], g.overlap, g.r_eff));
         },
         [&](std::size_t c, const ContactKinematics& g) {
-          add(WallModel::stored_energy(c_.wall, wall_history_[c], g.overlap, g.r_eff));
-        },
-        [&](std::size_t c, const ContactKinematics& g) {
-          add(WallModel::stored_energy(c_.punch, punch_history_[c], g.overlap, g.r_eff));
+          add(WallModel::stored_energy(punch_coeff_, punch_history_[c], g.overlap, g.r_eff));
         });
     return e;
   }
