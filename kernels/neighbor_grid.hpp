@@ -1,5 +1,6 @@
 // vdem — broad phase: a 2D cell grid with a Verlet skin, a spatial particle order, and the carry
-// of per-pair history across rebuilds and reorders. Header-only, standard library only.
+// of per-pair history across rebuilds and reorders. Header-only, standard library only (plus
+// OpenMP simd pragmas where the compiler honours them, kernels/openmp.hpp).
 //
 // Conventions (docs/neighbor_search.md):
 // - A candidate pair is (i, j), i < j, with |x_i - x_j| < R_i + R_j + skin, evaluated on squared
@@ -26,6 +27,8 @@
 #include <stdexcept>
 #include <utility>
 #include <vector>
+
+#include "openmp.hpp"
 
 namespace vdem {
 
@@ -214,10 +217,17 @@ class VerletNeighbors {
     end = std::min(end, n);
     for (std::size_t b = begin; b < end; b += block) {
       const std::size_t e = std::min(end, b + block);
-      bool exceeded = false;
+      // An unsigned OR and omp simd: GCC 12 left the bool form scalar (0.75 ns per particle in
+      // BM_NeedsRebuild, 3 % of a punch step).
+      unsigned exceeded = 0;
+      const double* __restrict px = x.data();
+      const double* __restrict py = y.data();
+      const double* __restrict qx = x0_.data();
+      const double* __restrict qy = y0_.data();
+      VDEM_PRAGMA(omp simd reduction(| : exceeded))
       for (std::size_t i = b; i < e; ++i) {
-        const double dx = x[i] - x0_[i], dy = y[i] - y0_[i];
-        exceeded |= !(dx * dx + dy * dy <= room2);  // NaN counts as exceeded
+        const double dx = px[i] - qx[i], dy = py[i] - qy[i];
+        exceeded |= (dx * dx + dy * dy <= room2) ? 0u : 1u;  // NaN counts as exceeded
       }
       if (exceeded) return true;
     }
