@@ -446,7 +446,7 @@ RunSummary run_with(const Scene& s, const RunOptions& o, Particles p, const std:
   // rebuilds its lists at each restart point as it does at a checkpoint), so it reproduces the
   // run bitwise. Gear keeps private derivatives a restart point does not hold: with it the
   // kinematics are still copied before every step.
-  constexpr std::size_t restart_every = 1000;
+  constexpr std::size_t restart_every = 5000;
   const bool replayable = s.integrator != IntegratorKind::gear;
   struct Restart {
     std::size_t step = 0;

@@ -259,11 +259,11 @@ TEST_F(RunawayRun, LastGoodStateIsWritten) {
 }
 
 // The last good state is not copied before every step but replayed from the last restart point
-// (every 1000 steps, run.cpp): it must be the state the run had, bitwise. At dt = 5e-6 the disk
-// sinks for about 2,300 steps, so the replay starts from the restart point at step 2000. The
+// (every 5000 steps, run.cpp): it must be the state the run had, bitwise. At dt = 1e-6 the disk
+// sinks for about 11,400 steps, so the replay starts from the restart point at step 10000. The
 // reference is the same run stopped after the last good step, whose final frame is its state.
 TEST_F(RunawayRun, LastGoodStateIsTheRunsStateBitwise) {
-  const Scene sc = scene("5e-6", "0");
+  const Scene sc = scene("1e-6", "0");
   auto failed_run = [&](const std::string& folder, std::size_t stop_after) {
     RunOptions o;
     o.output_folder = (dir_ / folder).string();
@@ -280,7 +280,7 @@ TEST_F(RunawayRun, LastGoodStateIsTheRunsStateBitwise) {
   const auto at = status.find("runaway at step ");
   ASSERT_NE(at, std::string::npos) << status;
   const long last_good = std::stol(status.substr(at + 16)) - 1;
-  ASSERT_GT(last_good, 2000) << "the replay would not start from a later restart point";
+  ASSERT_GT(last_good, 10000) << "the replay would not start from a later restart point";
   const h5::Reader stopped = failed_run("stopped", std::size_t(last_good));
   for (const char* g : {"/particles/disks/position", "/particles/disks/velocity",
                         "/particles/disks/omega", "/particles/disks/rotation"}) {
