@@ -239,7 +239,7 @@ TEST_F(RunawayRun, KeepsWhatWasRecorded) {
 }
 
 // Issue 8 asks that "the last good state is written" on a runaway: the snapshot of the step
-// before the failure (run.cpp keeps a copy of the kinematics before each step).
+// before the failure (run.cpp replays it from its last restart point; see the test below).
 TEST_F(RunawayRun, LastGoodStateIsWritten) {
   RunOptions o;
   o.output_folder = (dir_ / "out").string();
