@@ -49,9 +49,9 @@ inline constexpr std::size_t parallel_dofs = 8192;
 }
 
 // f(block) for every block: with all threads (one parallel region) when the system is this large
-// and there are several, else on the calling thread. The size test is outside the pragma: `omp
-// parallel if (false)` still starts a one-thread team, ~1 us per call here, 30x the whole step of a
-// two-disk collision.
+// and there are several threads, else on the calling thread. The tests are outside the pragma:
+// `omp parallel if (false)` still starts a one-thread team, ~1 us per call here, 30x the whole
+// step of a two-disk collision.
 template <class S, class F>
 void on_all_blocks(S& s, F&& f) noexcept {
   const auto& blocks = s.dof_blocks();  // binds a returned-by-value container for the loop

@@ -1,5 +1,5 @@
-// vdem — four doubles as one vector value, for the few loops that move whole 32-byte records
-// (the pair kernel's copy, the gather of pair loads). GCC and Clang vector extensions; with other
+// vdem — four doubles as one vector value, for loops that move whole 32-byte records (the pair
+// kernel's copy of packed kinematics). GCC and Clang vector extensions; with other
 // compilers VDEM_HAVE_DOUBLE4 is 0 and those loops take their scalar paths, which give the same
 // bits (each lane is the same IEEE operation as the scalar one).
 #pragma once

@@ -476,7 +476,11 @@ RunSummary run_with(const Scene& s, const RunOptions& o, Particles p, const std:
     Simulation<PM, WM> again(restart.particles, make_walls(s), punch, cfg);
     again.restore(restart.history, restart.ledger, restart.step);
     Stepper replay;
-    for (std::size_t k = restart.step; k < step; ++k) replay.step(again, double(k) * dt, dt);
+    for (std::size_t k = restart.step; k < step; ++k) {
+      if (every_checkpoint && k > restart.step && k % every_checkpoint == 0)
+        again.request_rebuild();  // as the run did after writing its checkpoint there
+      replay.step(again, double(k) * dt, dt);
+    }
     return again.particles();
   };
   try {
