@@ -109,9 +109,14 @@ struct alignas(64) PairBlock {
   double wi[pair_block], wj[pair_block];    // [1/T]
 };
 
-[[gnu::noinline, gnu::optimize("no-tree-vectorize")]] inline void load_pair_block(
-    const PairParticles& p, const PairIndex* __restrict pairs, std::size_t n,
-    PairBlock& __restrict b) noexcept {
+#if defined(__clang__)
+[[gnu::noinline]]  // Clang has no optimize attribute
+#else
+[[gnu::noinline, gnu::optimize("no-tree-vectorize")]]
+#endif
+inline void
+load_pair_block(const PairParticles& p, const PairIndex* __restrict pairs, std::size_t n,
+                PairBlock& __restrict b) noexcept {
   std::size_t m = 0;
   const PackedKinematics* __restrict xv = p.xv;
   const double* __restrict w = p.omega;

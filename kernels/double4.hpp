@@ -1,10 +1,11 @@
 // vdem — four doubles as one vector value, for loops that move whole 32-byte records (the pair
-// kernel's copy of packed kinematics). GCC and Clang vector extensions; with other
-// compilers VDEM_HAVE_DOUBLE4 is 0 and those loops take their scalar paths, which give the same
-// bits (each lane is the same IEEE operation as the scalar one).
+// kernel's copy of packed kinematics). GCC and Clang vector extensions, on targets with AVX
+// (one register per value; without it GCC warns that the ABI of such values changes). Elsewhere
+// VDEM_HAVE_DOUBLE4 is 0 and those loops take their scalar paths, which give the same bits (each
+// lane is the same IEEE operation as the scalar one).
 #pragma once
 
-#if defined(__GNUC__)  // GCC, and Clang, which defines it too
+#if defined(__GNUC__) && defined(__AVX__)  // GCC, and Clang, which defines __GNUC__ too
 #define VDEM_HAVE_DOUBLE4 1
 
 namespace vdem::simd4 {
