@@ -48,15 +48,22 @@ inline constexpr std::size_t parallel_dofs = 8192;
   return n;
 }
 
-// f(block) for every block: with all threads (one parallel region) when the system is this large
-// and there are several threads, else on the calling thread. The tests are outside the pragma:
-// `omp parallel if (false)` still starts a one-thread team, ~1 us per call here, 30x the whole
-// step of a two-disk collision.
+// Whether work over these blocks is shared among threads: only when there are several and the
+// system is large enough to repay a parallel region. The test must stay outside the pragma: `omp
+// parallel if (false)` still starts a one-thread team, ~1 us per call here, 30x the whole step of
+// a two-disk collision; and on two threads a 400-disk punch step took 3.5x its one-thread time
+// (bench_integrators WorkPrecision/punch_400, 28.1 against 8.0 ms per run).
+[[nodiscard]] inline bool use_threads(std::span<const DofBlock> blocks) noexcept {
+  return total_dofs(blocks) >= parallel_dofs && several_threads();
+}
+
+// f(block) for every block: with all threads (one parallel region) when use_threads, else on the
+// calling thread.
 template <class S, class F>
 void on_all_blocks(S& s, F&& f) noexcept {
   const auto& blocks = s.dof_blocks();  // binds a returned-by-value container for the loop
   const std::span<const DofBlock> bs(blocks);
-  if (total_dofs(bs) < parallel_dofs || !several_threads()) {
+  if (!use_threads(bs)) {
     for (const DofBlock& b : bs) f(b);
     return;
   }

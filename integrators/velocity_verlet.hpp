@@ -43,7 +43,7 @@ struct VelocityVerlet {
           for (const DofBlock& b : bs) integrators::kick(b, 0.5 * dt);
         }
       };
-      if (several_threads()) {
+      if (integrators::use_threads(bs)) {
         VDEM_PRAGMA_THREADS(omp parallel)
         whole_step();
       } else {

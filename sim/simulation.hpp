@@ -29,6 +29,7 @@
 #include "contact/model.hpp"
 #include "contact/pair_batch.hpp"
 #include "error.hpp"
+#include "integrators/block_ops.hpp"
 #include "integrators/system.hpp"
 #include "kernels/geometry.hpp"
 #include "kernels/neighbor_grid.hpp"
@@ -140,7 +141,7 @@ class Simulation {
   [[nodiscard]] std::span<const DofBlock> dof_blocks() const noexcept { return blocks_; }
 
   void compute_forces(double t) {
-    if (several_threads()) {
+    if (integrators::use_threads(blocks_)) {
 #pragma omp parallel
       (void)compute_forces_shared(t);
     } else {
