@@ -52,7 +52,7 @@ inline constexpr std::size_t parallel_dofs = 8192;
 // system is large enough to repay a parallel region. The test must stay outside the pragma: `omp
 // parallel if (false)` still starts a one-thread team, ~1 us per call here, 30x the whole step of
 // a two-disk collision; and on two threads a 400-disk punch step took 3.5x its one-thread time
-// (bench_integrators WorkPrecision/punch_400, 28.1 against 8.0 ms per run).
+// (bench_integrators WorkPrecision/punch_400/leapfrog/2, 28.1 against 8.0 ms per run).
 [[nodiscard]] inline bool use_threads(std::span<const DofBlock> blocks) noexcept {
   return total_dofs(blocks) >= parallel_dofs && several_threads();
 }

@@ -441,25 +441,23 @@ RunSummary run_with(const Scene& s, const RunOptions& o, Particles p, const std:
                   : std::size_t(0);
   // The state after the last completed step is written if the next one runs away. Rather than
   // copying the kinematics before every step (3.4 % of a run, docs/performance.md), the run
-  // keeps a restart point every `restart_every` steps and, on a failure, replays from it to the
-  // last good step: the replay is the resume path (same lists, history and forces; the run
-  // rebuilds its lists at each restart point as it does at a checkpoint), so it reproduces the
-  // run bitwise. Gear keeps private derivatives a restart point does not hold: with it the
-  // kinematics are still copied before every step.
+  // keeps a restart point every `restart_every` steps (particles and contact history) and, on a
+  // failure, replays from it to the last good step: the replay is the resume path (same lists,
+  // history and forces; the run rebuilds its lists at each restart point as it does at a
+  // checkpoint), so it reproduces the run bitwise. Gear keeps private derivatives a restart point
+  // does not hold: with it the kinematics are still copied before every step.
   constexpr std::size_t restart_every = 5000;
   const bool replayable = s.integrator != IntegratorKind::gear;
   struct Restart {
     std::size_t step = 0;
     Particles particles;
-    std::vector<ContactHistoryRecord> history;
-    EnergyLedger ledger;
+    std::vector<ContactHistoryRecord> history;  // the replay needs no ledger: only kinematics
   } restart;
   auto keep_restart = [&] {
     restart.step = step;
     restart.particles = sim.particles();
     // A resumed run has not placed its history yet: it waits for the first evaluation.
     restart.history = step == first_step && ck ? ck->history : sim.export_history();
-    restart.ledger = sim.ledger();
     sim.request_rebuild();
   };
   Particles good;  // Gear only: the kinematics before the step
@@ -474,7 +472,7 @@ RunSummary run_with(const Scene& s, const RunOptions& o, Particles p, const std:
       return good;
     }
     Simulation<PM, WM> again(restart.particles, make_walls(s), punch, cfg);
-    again.restore(restart.history, restart.ledger, restart.step);
+    again.restore(restart.history, EnergyLedger{}, restart.step);
     Stepper replay;
     for (std::size_t k = restart.step; k < step; ++k) {
       if (every_checkpoint && k > restart.step && k % every_checkpoint == 0)

@@ -159,11 +159,8 @@ class Simulation {
     // The pair kernel's packed kinematics and the list check, each thread on its share of the
     // particles (the kicks' static partition, so the data it reads are those it has just moved).
     {
-      const std::size_t n = p_.size();
-      const auto threads = std::size_t(omp_get_num_threads());
-      const auto me = std::size_t(omp_get_thread_num());
       const double travel = punch_travel_since_build(t);
-      const std::size_t begin = n * me / threads, end = n * (me + 1) / threads;
+      const auto [begin, end] = my_particles();
       pack_kinematics(p_.x.data(), p_.y.data(), p_.vx.data(), p_.vy.data(), begin, end,
                       packed_.data());
       if (!rebuild_next_ && nb_.needs_rebuild(p_.x, p_.y, travel, begin, end)) {
@@ -504,6 +501,15 @@ class Simulation {
       d.rolling += Model::RollingLaw::stored_energy(prm.rolling, h.rolling, r_eff);
   }
 
+  // This thread's contiguous share of the particles, [begin, end): the packing, the list check
+  // and the gather use it (close to the kicks' static schedule); outside a region, all of them.
+  [[nodiscard]] std::pair<std::size_t, std::size_t> my_particles() const noexcept {
+    const std::size_t n = p_.size();
+    const auto threads = std::size_t(omp_get_num_threads());
+    const auto me = std::size_t(omp_get_thread_num());
+    return {n * me / threads, n * (me + 1) / threads};
+  }
+
   // Run f, keeping an exception it throws in `error` (an exception may not leave a parallel
   // region or a work-sharing construct).
   template <class F>
@@ -541,7 +547,7 @@ class Simulation {
   // first thread done, then the per-particle gather (static). Ends with a barrier.
   void evaluate_contacts(double t) {
     const auto pairs = nb_.pairs();
-    const std::size_t np = pairs.size(), n = p_.size();
+    const std::size_t np = pairs.size();
     const std::size_t nchunks = chunk_summary_.size();
     const PairParticles view{packed_.data(), p_.omega.data()};
     const PairRadii radii{pair_ri_.data(), pair_rj_.data(), pair_r_eff_.data()};
@@ -563,10 +569,9 @@ class Simulation {
     });
 #pragma omp barrier
     // The gather, each thread on its share of the particles (the kicks' static partition).
-    const auto threads = std::size_t(omp_get_num_threads());
-    const auto me = std::size_t(omp_get_thread_num());
-    if (!gather_pair_loads(adjacency_, load, weight_x_.data(), weight_y_.data(), n * me / threads,
-                           n * (me + 1) / threads, p_.fx.data(), p_.fy.data(), p_.torque.data())) {
+    const auto [first, last] = my_particles();
+    if (!gather_pair_loads(adjacency_, load, weight_x_.data(), weight_y_.data(), first, last,
+                           p_.fx.data(), p_.fy.data(), p_.torque.data())) {
 #pragma omp atomic write
       non_finite_ = true;
     }
