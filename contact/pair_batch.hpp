@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "../kernels/branchless.hpp"
+#include "../kernels/buffers.hpp"
 #include "../kernels/double4.hpp"
 #include "../kernels/neighbor_grid.hpp"
 #include "../kernels/openmp.hpp"
@@ -69,9 +70,9 @@ struct PairRadii {
 inline void pair_radii(const double* radius, const PairIndex* pairs, std::size_t n,
                        std::vector<double>& ri, std::vector<double>& rj,
                        std::vector<double>& r_eff) {
-  ri.resize(n);
-  rj.resize(n);
-  r_eff.resize(n);
+  resize_reusing(ri, n);
+  resize_reusing(rj, n);
+  resize_reusing(r_eff, n);
   for (std::size_t k = 0; k < n; ++k) {
     ri[k] = radius[pairs[k].i];
     rj[k] = radius[pairs[k].j];
@@ -257,6 +258,7 @@ template <class Model>
 // the j side then the i side is summing in pair order.
 struct PairAdjacency {
   std::vector<std::uint32_t> j_offset, j_pair, i_first;
+  std::vector<std::uint32_t> cursor;  // scratch of build
   // false if the list is not sorted by (i, j) (nothing is built then).
   [[nodiscard]] bool build(const PairIndex* pairs, std::size_t n_pairs, std::size_t n) {
     for (std::size_t k = 1; k < n_pairs; ++k)
@@ -268,9 +270,9 @@ struct PairAdjacency {
       j_offset[k + 1] += j_offset[k];
       i_first[k + 1] += i_first[k];
     }
-    j_pair.resize(n_pairs);
-    std::vector<std::uint32_t> fill(j_offset.begin(), j_offset.end() - 1);
-    for (std::size_t k = 0; k < n_pairs; ++k) j_pair[fill[pairs[k].j]++] = std::uint32_t(k);
+    resize_reusing(j_pair, n_pairs);
+    cursor.assign(j_offset.begin(), j_offset.end() - 1);
+    for (std::size_t k = 0; k < n_pairs; ++k) j_pair[cursor[pairs[k].j]++] = std::uint32_t(k);
     return true;
   }
 };

@@ -28,6 +28,8 @@
 #include <utility>
 #include <vector>
 
+#include "buffers.hpp"
+
 #include "openmp.hpp"
 
 namespace vdem {
@@ -412,7 +414,7 @@ void carry_history(std::span<const PairIndex> old_pairs, std::span<const History
     sum += start[c];
     start[c] = sum;
   }
-  s.entries.resize(sum);
+  resize_reusing(s.entries, sum);
   for (std::size_t k = n_old; k-- > 0;) {  // backwards, so each bucket keeps old-list order
     const auto [p, q] = std::minmax(old_pairs[k].i, old_pairs[k].j);
     if (q < n) s.entries[--start[p]] = {q, static_cast<std::uint32_t>(k)};

@@ -419,25 +419,30 @@ class Simulation {
          << p_.vy[k] << ")";
       throw Error(os.str());
     }
-    // Pair history follows its pair (no reorder during a run: the identity map).
+    // Pair history follows its pair (no reorder during a run: the identity map). Every buffer
+    // below keeps its memory from build to build (kernels/buffers.hpp).
     const auto pairs = nb_.pairs();
-    std::vector<typename PairModel::History> carried(pairs.size());
     identity_.resize(p_.size());
     for (std::size_t k = 0; k < identity_.size(); ++k) identity_[k] = std::uint32_t(k);
-    carry_history<typename PairModel::History>(old_pairs_, pair_history_, pairs, carried, identity_,
-                                               carry_scratch_);
-    pair_history_ = std::move(carried);
-    pair_next_.assign(pairs.size(), {});
-    old_pairs_.assign(pairs.begin(), pairs.end());
-    for (auto* a : {&load_fx_, &load_fy_, &load_ti_, &load_tj_}) a->assign(pairs.size(), 0.0);
+    resize_reusing(carried_, pairs.size());
+    carry_history<typename PairModel::History>(old_pairs_, pair_history_, pairs, carried_,
+                                               identity_, carry_scratch_);
+    std::swap(pair_history_, carried_);
+    assign_reusing(pair_next_, pairs.size(), {});
+    resize_reusing(old_pairs_, pairs.size());
+    std::copy(pairs.begin(), pairs.end(), old_pairs_.begin());
+    for (auto* a : {&load_fx_, &load_fy_, &load_ti_, &load_tj_})
+      assign_reusing(*a, pairs.size(), 0.0);
     pair_radii(p_.radius.data(), pairs.data(), pairs.size(), pair_ri_, pair_rj_, pair_r_eff_);
     const std::size_t n = p_.size();
     if (!adjacency_.build(pairs.data(), pairs.size(), n))
       throw Error("internal: the neighbour list is not sorted by (i, j)");
     // Walls: particles within R + skin of a wall line are candidates; history keyed by
     // (particle, wall) follows them.
-    std::vector<WallCandidate> wc;
-    std::vector<typename WallModel::History> wh;
+    auto& wc = side_scratch_.wall_cand;
+    auto& wh = side_scratch_.history;
+    wc.clear();
+    wh.clear();
     for (std::size_t k = 0; k < n; ++k) {
       for (std::size_t w = 0; w < walls_.size(); ++w) {
         const double gap = (Vec2{p_.x[k], p_.y[k]} - walls_[w].point).dot(walls_[w].normal);
@@ -447,13 +452,15 @@ class Simulation {
         }
       }
     }
-    wall_cand_ = std::move(wc);
-    wall_history_ = std::move(wh);
+    std::swap(wall_cand_, wc);
+    std::swap(wall_history_, wh);
     wall_next_.assign(wall_cand_.size(), {});
     wall_load_.assign(wall_cand_.size(), {});
     // Punch: particles within R + skin of the rectangle.
-    std::vector<std::uint32_t> pc;
-    std::vector<typename WallModel::History> ph;
+    auto& pc = side_scratch_.punch_cand;
+    auto& ph = side_scratch_.history;
+    pc.clear();
+    ph.clear();
     if (punch_) {
       const auto v = punch_->vertices(t);
       for (std::size_t k = 0; k < n; ++k) {
@@ -466,8 +473,8 @@ class Simulation {
         }
       }
     }
-    punch_cand_ = std::move(pc);
-    punch_history_ = std::move(ph);
+    std::swap(punch_cand_, pc);
+    std::swap(punch_history_, ph);
     punch_next_.assign(punch_cand_.size(), {});
     punch_load_.assign(punch_cand_.size(), {});
     build_time_ = t;
@@ -792,7 +799,7 @@ class Simulation {
   std::vector<PairIndex> old_pairs_;
   std::vector<std::uint32_t> identity_;
   HistoryCarryScratch carry_scratch_;
-  std::vector<typename PairModel::History> pair_history_, pair_next_;
+  std::vector<typename PairModel::History> pair_history_, pair_next_, carried_;
   std::vector<double> load_fx_, load_fy_, load_ti_, load_tj_;  // per pair: PairLoads
   std::vector<double> pair_ri_, pair_rj_, pair_r_eff_;         // per pair: PairRadii
   PairAdjacency adjacency_;                                    // which pairs each particle gathers
@@ -803,6 +810,11 @@ class Simulation {
   std::vector<std::uint32_t> punch_cand_;
   std::vector<typename WallModel::History> punch_history_, punch_next_;
   std::vector<SideLoad> punch_load_;
+  struct {  // the previous lists, reused as the next build's buffers
+    std::vector<WallCandidate> wall_cand;
+    std::vector<std::uint32_t> punch_cand;
+    std::vector<typename WallModel::History> history;
+  } side_scratch_;
 
   typename PairModel::Coefficients pair_coeff_;
   typename WallModel::Coefficients wall_coeff_, punch_coeff_;
