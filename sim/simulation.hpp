@@ -456,6 +456,7 @@ class Simulation {
     std::swap(wall_history_, wh);
     wall_next_.assign(wall_cand_.size(), {});
     wall_load_.assign(wall_cand_.size(), {});
+    wall_dissipated_.assign(wall_cand_.size(), {});
     // Punch: particles within R + skin of the rectangle.
     auto& pc = side_scratch_.punch_cand;
     auto& ph = side_scratch_.history;
@@ -477,6 +478,7 @@ class Simulation {
     std::swap(punch_history_, ph);
     punch_next_.assign(punch_cand_.size(), {});
     punch_load_.assign(punch_cand_.size(), {});
+    punch_dissipated_.assign(punch_cand_.size(), {});
     build_time_ = t;
     ++stats_.rebuilds;
     stats_.pairs = pairs.size();
@@ -541,8 +543,9 @@ class Simulation {
       }
     }
     pending_ = {};
-    side_error_ = nullptr;
-    non_finite_ = false;
+    side_failure_ = nullptr;
+    side_failure_key_ = std::numeric_limits<std::size_t>::max();
+    non_finite_ = side_non_finite_ = false;
     chunk_summary_.resize((nb_.pairs().size() + chunk - 1) / chunk);
     if (c_.local_damping > 0) damp_removed_.assign((p_.size() + chunk - 1) / chunk, 0.0);
   }
@@ -550,8 +553,9 @@ class Simulation {
   // Called by every thread of the region: the pair chunks in contiguous runs, one per thread
   // (static: thread t evaluates the pairs of the particles it gathers and kicks, so their data
   // stay in its cache; on the 2-core VM measured, shared dynamically they moved between the cores
-  // at every phase and two threads ran slower than one), then the walls and the punch on the
-  // first thread done, then the per-particle gather (static). Ends with a barrier.
+  // at every phase and two threads ran slower than one), then the wall and punch contacts of its
+  // particles, then the gather of its particles, which adds their side loads. Ends with a
+  // barrier.
   void evaluate_contacts(double t) {
     const auto pairs = nb_.pairs();
     const std::size_t np = pairs.size();
@@ -569,25 +573,117 @@ class Simulation {
     for (std::size_t ch = 0; ch < nchunks; ++ch)
       summary[ch] = evaluate_pairs<PairModel>(coeff, dt, view, radii, pp, h, next, load, ch * chunk,
                                               std::min(np, (ch + 1) * chunk));
-#pragma omp single nowait
-    keep_error(side_error_, [&] {
-      wall_loop();
-      punch_loop(t);
-    });
-#pragma omp barrier
-    // The gather, each thread on its share of the particles (the kicks' static partition).
+    // Each thread on its share of the particles (the kicks' static partition): their wall and
+    // punch contacts, then (once every pair load is in) the gather and the side loads.
     const auto [first, last] = my_particles();
+    const SideRanges sides = side_ranges(first, last);
+    side_contacts(t, sides);
+#pragma omp barrier
     if (!gather_pair_loads(adjacency_, load, weight_x_.data(), weight_y_.data(), first, last,
                            p_.fx.data(), p_.fy.data(), p_.torque.data())) {
 #pragma omp atomic write
       non_finite_ = true;
     }
+    if (!add_side_loads(sides)) {
+#pragma omp atomic write
+      side_non_finite_ = true;
+    }
 #pragma omp barrier
   }
 
-  // After the gather (one thread): the chunk summaries in fixed order, the checks, the side loads
-  // added serially in candidate order.
+  // The wall and punch candidates of the particles [first, last) (both lists are sorted by
+  // particle), as ranges of candidate indices.
+  struct SideRanges {
+    std::size_t wall_begin, wall_end, punch_begin, punch_end;
+  };
+  [[nodiscard]] SideRanges side_ranges(std::size_t first, std::size_t last) const noexcept {
+    auto wall_at = [this](std::size_t k) {
+      return std::size_t(
+          std::lower_bound(wall_cand_.begin(), wall_cand_.end(), k,
+                           [](const WallCandidate& a, std::size_t b) { return a.particle < b; }) -
+          wall_cand_.begin());
+    };
+    auto punch_at = [this](std::size_t k) {
+      return std::size_t(std::lower_bound(punch_cand_.begin(), punch_cand_.end(), k) -
+                         punch_cand_.begin());
+    };
+    return {wall_at(first), wall_at(last), punch_at(first), punch_at(last)};
+  }
+
+  // The rigid-side contacts of one thread's candidates, each into its own slots (load, next
+  // history, dissipation). A failure is kept with its place in the serial order (every wall
+  // candidate, then every punch candidate), and the earliest over the threads is the one
+  // reported: the error a one-thread run gives.
+  void side_contacts(double t, const SideRanges& r) noexcept {
+    std::size_t place = r.wall_begin;
+    try {
+      for (std::size_t c = r.wall_begin; c < r.wall_end; ++c, ++place) {
+        const std::size_t k = wall_cand_[c].particle;
+        const std::uint32_t w = wall_cand_[c].wall;
+        side_contact(k, disk_half_plane(disk(k), walls_[w]), c_.wall, wall_coeff_, wall_history_[c],
+                     wall_next_[c], wall_load_[c], wall_dissipated_[c], -1 - std::int64_t(w));
+      }
+      if (!punch_ || r.punch_begin == r.punch_end) return;
+      const auto v = punch_->vertices(t);
+      const RigidMotion motion{Vec2{punch_->centre_x, punch_->bottom0} + punch_->offset(t),
+                               punch_->velocity, 0};
+      place = wall_cand_.size() + r.punch_begin;
+      for (std::size_t c = r.punch_begin; c < r.punch_end; ++c, ++place) {
+        const std::size_t k = punch_cand_[c];
+        side_contact(k, disk_convex_polygon(disk(k), v, motion), c_.punch, punch_coeff_,
+                     punch_history_[c], punch_next_[c], punch_load_[c], punch_dissipated_[c],
+                     punch_tag);
+      }
+    } catch (...) {
+#pragma omp critical(vdem_side_failure)
+      if (place < side_failure_key_) {
+        side_failure_key_ = place;
+        side_failure_ = std::current_exception();
+      }
+    }
+  }
+
+  // The side loads of one thread's candidates added to their particles, in candidate order,
+  // walls then punch: each particle's sum in the order of the serial loop. False if any of
+  // these particles' totals is not finite.
+  [[nodiscard]] bool add_side_loads(const SideRanges& r) noexcept {
+    bool finite = true;
+    auto add = [&](std::size_t k, const SideLoad& l) {
+      p_.fx[k] += l.fx;
+      p_.fy[k] += l.fy;
+      p_.torque[k] += l.torque;
+      finite = finite && std::isfinite(p_.fx[k]) && std::isfinite(p_.fy[k]) &&
+               std::isfinite(p_.torque[k]);
+    };
+    for (std::size_t c = r.wall_begin; c < r.wall_end; ++c)
+      add(wall_cand_[c].particle, wall_load_[c]);
+    for (std::size_t c = r.punch_begin; c < r.punch_end; ++c) add(punch_cand_[c], punch_load_[c]);
+    return finite;
+  }
+
+  // The side contacts' sums (one thread), in candidate order: wall reaction, punch force, the
+  // punch's work, their dissipation (added before the pairs', as when one thread ran them).
+  void sum_sides() noexcept {
+    wall_force_ = Vec2::Zero();
+    for (std::size_t c = 0; c < wall_cand_.size(); ++c) {
+      pending_.dissipated += wall_dissipated_[c];
+      wall_force_ += Vec2{wall_load_[c].fx, wall_load_[c].fy};
+    }
+    punch_force_ = Vec2::Zero();
+    if (!punch_) return;
+    Vec2 on_particles = Vec2::Zero();
+    for (std::size_t c = 0; c < punch_cand_.size(); ++c) {
+      pending_.dissipated += punch_dissipated_[c];
+      on_particles += Vec2{punch_load_[c].fx, punch_load_[c].fy};
+    }
+    punch_force_ = -on_particles;
+    pending_.work_punch = on_particles.dot(punch_->velocity) * c_.dt;
+  }
+
+  // After the gather (one thread): the side sums and the chunk summaries in fixed order, then the
+  // checks.
   void finish_contacts() {
+    sum_sides();
     std::size_t contacts = 0, coincident = 0;
     double worst = 0;
     for (const PairBatchSummary& c : chunk_summary_) {  // fixed order: thread-count independent
@@ -599,11 +695,9 @@ class Simulation {
     stats_.contacts = contacts;
     stats_.max_overlap_ratio = worst;
     if (coincident > 0 || worst > c_.max_overlap_ratio) report_pair_failure();
-    if (side_error_) std::rethrow_exception(std::exchange(side_error_, nullptr));
-    for (std::size_t c = 0; c < wall_cand_.size(); ++c)
-      add_side(wall_cand_[c].particle, wall_load_[c]);
-    for (std::size_t c = 0; c < punch_cand_.size(); ++c) add_side(punch_cand_[c], punch_load_[c]);
+    if (side_failure_) std::rethrow_exception(std::exchange(side_failure_, nullptr));
     if (non_finite_) find_non_finite();  // the flag may be an overflow of fx + fy + tq alone
+    if (!side_non_finite_) return;
     for (std::size_t c = 0; c < wall_cand_.size(); ++c) check_finite(wall_cand_[c].particle);
     for (std::size_t c = 0; c < punch_cand_.size(); ++c) check_finite(punch_cand_[c]);
   }
@@ -646,9 +740,10 @@ class Simulation {
   void side_contact(std::size_t k, const Geometry& g, const typename WallModel::Params& prm,
                     const typename WallModel::Coefficients& coeff,
                     const typename WallModel::History& h, typename WallModel::History& next,
-                    SideLoad& load, std::int64_t tag) {
+                    SideLoad& load, Dissipation& dissipated, std::int64_t tag) const {
+    dissipated = {};
     if (!g.in_contact()) {
-      if (h.normal.max_overlap > 0) release<WallModel>(prm, h, p_.radius[k], pending_.dissipated);
+      if (h.normal.max_overlap > 0) release<WallModel>(prm, h, p_.radius[k], dissipated);
       next = {};
       load = {};
       if (g.is_error()) fail_contact(std::int64_t(k), tag, to_string(g.status));
@@ -662,42 +757,8 @@ class Simulation {
     }
     const auto r = WallModel::evaluate(coeff, h, g.k, c_.dt);
     next = r.next;
-    pending_.dissipated += r.dissipated;
+    dissipated = r.dissipated;
     load = {r.load.force.x(), r.load.force.y(), cross(g.k.r_i, r.load.force) + r.load.couple};
-  }
-
-  void wall_loop() {
-    wall_force_ = Vec2::Zero();
-    for (std::size_t c = 0; c < wall_cand_.size(); ++c) {
-      const std::size_t k = wall_cand_[c].particle;
-      const std::uint32_t w = wall_cand_[c].wall;
-      side_contact(k, disk_half_plane(disk(k), walls_[w]), c_.wall, wall_coeff_, wall_history_[c],
-                   wall_next_[c], wall_load_[c], -1 - std::int64_t(w));
-      wall_force_ += Vec2{wall_load_[c].fx, wall_load_[c].fy};
-    }
-  }
-
-  void punch_loop(double t) {
-    punch_force_ = Vec2::Zero();
-    if (!punch_) return;
-    const auto v = punch_->vertices(t);
-    const RigidMotion motion{Vec2{punch_->centre_x, punch_->bottom0} + punch_->offset(t),
-                             punch_->velocity, 0};
-    Vec2 on_particles = Vec2::Zero();
-    for (std::size_t c = 0; c < punch_cand_.size(); ++c) {
-      const std::size_t k = punch_cand_[c];
-      side_contact(k, disk_convex_polygon(disk(k), v, motion), c_.punch, punch_coeff_,
-                   punch_history_[c], punch_next_[c], punch_load_[c], punch_tag);
-      on_particles += Vec2{punch_load_[c].fx, punch_load_[c].fy};
-    }
-    punch_force_ = -on_particles;
-    pending_.work_punch = on_particles.dot(punch_->velocity) * c_.dt;
-  }
-
-  void add_side(std::size_t k, const SideLoad& l) noexcept {
-    p_.fx[k] += l.fx;
-    p_.fy[k] += l.fy;
-    p_.torque[k] += l.torque;
   }
 
   // Cundall's local non-viscous damping (deposition only): each DOF's force is reduced by
@@ -807,9 +868,11 @@ class Simulation {
   std::vector<WallCandidate> wall_cand_;
   std::vector<typename WallModel::History> wall_history_, wall_next_;
   std::vector<SideLoad> wall_load_;
+  std::vector<Dissipation> wall_dissipated_;  // this evaluation's, per candidate
   std::vector<std::uint32_t> punch_cand_;
   std::vector<typename WallModel::History> punch_history_, punch_next_;
   std::vector<SideLoad> punch_load_;
+  std::vector<Dissipation> punch_dissipated_;
   struct {  // the previous lists, reused as the next build's buffers
     std::vector<WallCandidate> wall_cand;
     std::vector<std::uint32_t> punch_cand;
@@ -823,8 +886,9 @@ class Simulation {
 
   Pending pending_;
   // Errors and flags of a shared evaluation, written by one thread between barriers.
-  std::exception_ptr shared_error_, side_error_;
-  bool non_finite_ = false;
+  std::exception_ptr shared_error_, side_failure_;
+  std::size_t side_failure_key_ = 0;  // side_failure_'s place in the serial candidate order
+  bool non_finite_ = false, side_non_finite_ = false;
   bool moved_ = false;  // a thread's share of the list check failed (compute_forces_shared)
   EnergyLedger ledger_;
   StepStats stats_;

@@ -1,8 +1,8 @@
 // Thread-count independence of the composed time step on a bed large enough for every parallel
 // path: 4,800 disks give ~13 pair chunks (a contiguous run per thread), 14,400 DOFs (parallel
-// kicks and drifts, >= integrators::parallel_dofs), walls and a punch (on the first thread done
-// with its pairs) and list rebuilds. The same steps on 1, 2 and 3 threads must give bitwise the
-// same state: every sum has a fixed order (pair slots gathered in pair order, chunked
+// kicks and drifts, >= integrators::parallel_dofs), walls and a punch (each thread evaluates
+// those of its own particles) and list rebuilds. The same steps on 1, 2 and 3 threads must give
+// bitwise the same state: every sum has a fixed order (pair slots gathered in pair order, chunked
 // reductions). And velocity Verlet's one-region step (SharedForceSystem) must be bitwise the
 // plain composition kick-drift, compute_forces, commit, kick.
 #include <gtest/gtest.h>
@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "contact/model.hpp"
@@ -142,6 +143,63 @@ TEST(Threads, OneRegionStepIsThePlainCompositionBitwise) {
   ASSERT_GT(shared.ledger.damping, 0.0);  // the damped path, the largest shared evaluation
   expect_bitwise_equal(shared, run(2, 0.7, steps, true));
   expect_bitwise_equal(run(1, 0, steps), run(1, 0, steps, true));
+}
+
+// The rigid-side contacts run on the threads that own their particles, so two threads can fail
+// in the same evaluation. The error must be the one a single thread reports, the first failure in
+// the serial order (every wall candidate, then every punch candidate): here the last particle
+// against a wall, although another thread fails on the punch with particle 0 and lower indices.
+TEST(Threads, SideContactFailureIsTheOneThreadError) {
+  constexpr int nx = 60, ny = 50;        // 9,000 DOFs: the threaded path
+  constexpr double R = 0.05, a = 3 * R;  // no pair touches
+  Particles p;
+  p.resize(std::size_t(nx * ny));
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    p.radius[k] = R;
+    p.x[k] = 0.1 + a * double(k % nx);
+    p.y[k] = 0.1 + a * double(k / nx);
+    const double m = 0.2476 * M_PI * R * R;
+    p.mass[k] = m;
+    p.inv_mass[k] = 1 / m;
+    p.inv_inertia[k] = 1 / (0.5 * m * R * R);
+    p.id[k] = std::uint32_t(k);
+  }
+  const std::size_t last = p.size() - 1;
+  // A wall across the top-right corner overlaps only the last particle, by 0.1 R.
+  const Vec2 n = Vec2{-1, -1}.normalized();
+  const Vec2 corner{p.x[last], p.y[last]};
+  const std::vector<HalfPlane> walls = {{corner - 0.9 * R * n, n, Vec2::Zero()}};
+  // A narrow punch overlaps only particle 0 from above, by 0.1 R.
+  PunchBody punch;
+  punch.width = R;
+  punch.height = R;
+  punch.centre_x = p.x[0];
+  punch.bottom0 = p.y[0] + 0.9 * R;
+  Sim::Config c;
+  c.pair = {{3000, 10}, {3000, 0.1}, {50, 0.1, 1, 0}};
+  c.wall = {{3000, 10}, {3000, 0.1}, {}};
+  c.punch = {{3000, 10}, {3000, 0.0}, {}};
+  c.dt = 1e-5;
+  c.skin = 0.01;
+  c.domain = {0, 0, 0.2 + a * nx, 0.2 + a * ny};
+  c.max_overlap_ratio = 0.05;  // both contacts exceed it
+  auto message = [&](int threads) {
+    omp_set_num_threads(threads);
+    Sim sim(p, walls, punch, c);
+    std::string what = "no error";
+    try {
+      sim.compute_forces(0);
+    } catch (const Error& e) {
+      what = e.what();
+    }
+    omp_set_num_threads(1);
+    return what;
+  };
+  const std::string one = message(1);
+  EXPECT_NE(one.find("particle id " + std::to_string(last) + " with wall 0"), std::string::npos)
+      << one;
+  EXPECT_EQ(message(2), one);
+  EXPECT_EQ(message(3), one);
 }
 
 }  // namespace
