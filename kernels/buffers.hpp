@@ -19,11 +19,4 @@ void resize_reusing(std::vector<T, A>& v, std::size_t n) {
   v.resize(n);
 }
 
-// v.assign(n, value) on the same kept memory.
-template <class T, class A>
-void assign_reusing(std::vector<T, A>& v, std::size_t n, const T& value) {
-  if (v.capacity() < n) v.reserve(n + n / 4 + 64);
-  v.assign(n, value);
-}
-
 }  // namespace vdem

@@ -424,15 +424,16 @@ class Simulation {
     const auto pairs = nb_.pairs();
     identity_.resize(p_.size());
     for (std::size_t k = 0; k < identity_.size(); ++k) identity_[k] = std::uint32_t(k);
-    resize_reusing(carried_, pairs.size());
-    carry_history<typename PairModel::History>(old_pairs_, pair_history_, pairs, carried_,
+    // The carried history is written to pair_next_ and swapped in. pair_next_ and the loads need
+    // no clearing: every evaluation writes each of their slots.
+    resize_reusing(pair_next_, pairs.size());
+    carry_history<typename PairModel::History>(old_pairs_, pair_history_, pairs, pair_next_,
                                                identity_, carry_scratch_);
-    std::swap(pair_history_, carried_);
-    assign_reusing(pair_next_, pairs.size(), {});
+    std::swap(pair_history_, pair_next_);
+    resize_reusing(pair_next_, pairs.size());
     resize_reusing(old_pairs_, pairs.size());
     std::copy(pairs.begin(), pairs.end(), old_pairs_.begin());
-    for (auto* a : {&load_fx_, &load_fy_, &load_ti_, &load_tj_})
-      assign_reusing(*a, pairs.size(), 0.0);
+    for (auto* a : {&load_fx_, &load_fy_, &load_ti_, &load_tj_}) resize_reusing(*a, pairs.size());
     pair_radii(p_.radius.data(), pairs.data(), pairs.size(), pair_ri_, pair_rj_, pair_r_eff_);
     const std::size_t n = p_.size();
     if (!adjacency_.build(pairs.data(), pairs.size(), n))
@@ -860,7 +861,7 @@ class Simulation {
   std::vector<PairIndex> old_pairs_;
   std::vector<std::uint32_t> identity_;
   HistoryCarryScratch carry_scratch_;
-  std::vector<typename PairModel::History> pair_history_, pair_next_, carried_;
+  std::vector<typename PairModel::History> pair_history_, pair_next_;
   std::vector<double> load_fx_, load_fy_, load_ti_, load_tj_;  // per pair: PairLoads
   std::vector<double> pair_ri_, pair_rj_, pair_r_eff_;         // per pair: PairRadii
   PairAdjacency adjacency_;                                    // which pairs each particle gathers
