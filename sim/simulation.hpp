@@ -34,6 +34,7 @@
 #include "kernels/geometry.hpp"
 #include "kernels/neighbor_grid.hpp"
 #include "kernels/openmp.hpp"
+#include "kernels/stealing_runs.hpp"
 #include "particles.hpp"
 
 namespace vdem {
@@ -365,6 +366,7 @@ class Simulation {
 
  private:
   static constexpr std::size_t chunk = 1024;  // fixed reduction blocks: thread-count independent
+  static constexpr std::size_t gather_block = 256;  // particles per gather work item
   static constexpr std::int64_t punch_tag = -1000;
 
  public:
@@ -548,19 +550,23 @@ class Simulation {
     side_failure_key_ = std::numeric_limits<std::size_t>::max();
     non_finite_ = side_non_finite_ = false;
     chunk_summary_.resize((nb_.pairs().size() + chunk - 1) / chunk);
+    const auto threads = std::size_t(omp_get_num_threads());
+    pair_runs_.reset(chunk_summary_.size(), threads);
+    gather_runs_.reset((p_.size() + gather_block - 1) / gather_block, threads);
     if (c_.local_damping > 0) damp_removed_.assign((p_.size() + chunk - 1) / chunk, 0.0);
   }
 
-  // Called by every thread of the region: the pair chunks in contiguous runs, one per thread
-  // (static: thread t evaluates the pairs of the particles it gathers and kicks, so their data
-  // stay in its cache; on the 2-core VM measured, shared dynamically they moved between the cores
-  // at every phase and two threads ran slower than one), then the wall and punch contacts of its
-  // particles, then the gather of its particles, which adds their side loads. Ends with a
-  // barrier.
+  // Called by every thread of the region. First the wall and punch contacts of its share of the
+  // particles (the kicks' static partition), then pair chunks, then (once every load is in)
+  // particle blocks to gather, with their side loads. The chunks and blocks are StealingRuns:
+  // each thread starts on the contiguous run of the particles it kicks, so their data stay in its
+  // cache (on the 2-core VM measured, chunks shared round-robin moved data between the cores at
+  // every phase, and two threads ran slower than one), and a thread the host slows down has its
+  // last chunks taken by the other. Every chunk and block writes its own slots: the same bits
+  // whoever computes them. Ends with a barrier.
   void evaluate_contacts(double t) {
     const auto pairs = nb_.pairs();
-    const std::size_t np = pairs.size();
-    const std::size_t nchunks = chunk_summary_.size();
+    const std::size_t np = pairs.size(), n = p_.size();
     const PairParticles view{packed_.data(), p_.omega.data()};
     const PairRadii radii{pair_ri_.data(), pair_rj_.data(), pair_r_eff_.data()};
     const auto& coeff = pair_coeff_;
@@ -570,22 +576,27 @@ class Simulation {
     auto* next = pair_next_.data();
     const PairLoads load{load_fx_.data(), load_fy_.data(), load_ti_.data(), load_tj_.data()};
     PairBatchSummary* summary = chunk_summary_.data();
-#pragma omp for schedule(static) nowait
-    for (std::size_t ch = 0; ch < nchunks; ++ch)
+    const auto me = std::size_t(omp_get_thread_num());
+    {
+      const auto [first, last] = my_particles();
+      side_contacts(t, side_ranges(first, last));
+    }
+    for (std::size_t ch; (ch = pair_runs_.next(me)) != StealingRuns::none;)
       summary[ch] = evaluate_pairs<PairModel>(coeff, dt, view, radii, pp, h, next, load, ch * chunk,
                                               std::min(np, (ch + 1) * chunk));
-    // Each thread on its share of the particles (the kicks' static partition): their wall and
-    // punch contacts, then (once every pair load is in) the gather and the side loads.
-    const auto [first, last] = my_particles();
-    const SideRanges sides = side_ranges(first, last);
-    side_contacts(t, sides);
 #pragma omp barrier
-    if (!gather_pair_loads(adjacency_, load, weight_x_.data(), weight_y_.data(), first, last,
-                           p_.fx.data(), p_.fy.data(), p_.torque.data())) {
+    bool finite = true, sides_finite = true;
+    for (std::size_t b; (b = gather_runs_.next(me)) != StealingRuns::none;) {
+      const std::size_t first = b * gather_block, last = std::min(n, first + gather_block);
+      finite &= gather_pair_loads(adjacency_, load, weight_x_.data(), weight_y_.data(), first, last,
+                                  p_.fx.data(), p_.fy.data(), p_.torque.data());
+      sides_finite &= add_side_loads(side_ranges(first, last));
+    }
+    if (!finite) {
 #pragma omp atomic write
       non_finite_ = true;
     }
-    if (!add_side_loads(sides)) {
+    if (!sides_finite) {
 #pragma omp atomic write
       side_non_finite_ = true;
     }
@@ -883,6 +894,7 @@ class Simulation {
   typename PairModel::Coefficients pair_coeff_;
   typename WallModel::Coefficients wall_coeff_, punch_coeff_;
   std::vector<PairBatchSummary> chunk_summary_;
+  StealingRuns pair_runs_, gather_runs_;  // pair chunks and gather blocks, per evaluation
   std::vector<double> damp_removed_;
 
   Pending pending_;

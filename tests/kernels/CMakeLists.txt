@@ -1,2 +1,4 @@
+find_package(Threads REQUIRED)
 vdem_test(NAME test_geometry SOURCES test_geometry.cpp LABELS unit property)
 vdem_test(NAME test_moment_update SOURCES test_moment_update.cpp LABELS unit property)
+vdem_test(NAME test_stealing_runs SOURCES test_stealing_runs.cpp LABELS unit property LIBS Threads::Threads)
