@@ -31,7 +31,8 @@ concept MechanicalSystem = requires(S& s, double t) {
 // compute_forces_shared(t), which shares its loops among them and ends with a barrier (the
 // forces complete). An error is kept rather than thrown out of the region: every thread gets
 // false, and rethrow_shared_failure(), called after the region, throws it. Called outside any
-// region, compute_forces_shared is compute_forces on one thread.
+// region, compute_forces_shared is compute_forces on one thread. Two calls in one region need a
+// barrier between them (velocity Verlet makes one call per region).
 template <class S>
 concept SharedForceSystem = MechanicalSystem<S> && requires(S& s, double t) {
   { s.compute_forces_shared(t) } -> std::same_as<bool>;

@@ -136,6 +136,7 @@ class Simulation {
       weight_x_[k] = p_.mass[k] * c_.gravity.x();
       weight_y_[k] = p_.mass[k] * c_.gravity.y();
     }
+    damp_removed_.assign((p_.size() + chunk - 1) / chunk, 0.0);
   }
 
   // --- MechanicalSystem ---------------------------------------------------------------------
@@ -156,9 +157,16 @@ class Simulation {
   // the region calls it (it shares its loops among them and ends with a barrier, the forces
   // complete); outside a region one thread does all of it. An error is kept, not thrown out of
   // the region: every thread gets false, and rethrow_shared_failure() throws it afterwards.
+  //
+  // Synchronisation: a barrier after the list check; a single block only when the lists are
+  // rebuilt (or the team changed); a barrier after the pairs; a barrier after the gather, with
+  // the sums and checks of finish_contacts done meanwhile by one thread.
   [[nodiscard]] bool compute_forces_shared(double t) {
+    const auto me = std::size_t(omp_get_thread_num());
+    const auto threads = std::size_t(omp_get_num_threads());
     // The pair kernel's packed kinematics and the list check, each thread on its share of the
     // particles (the kicks' static partition, so the data it reads are those it has just moved).
+    // The per-evaluation state is reset here too: nothing reads it again before the barrier.
     {
       const double travel = punch_travel_since_build(t);
       const auto [begin, end] = my_particles();
@@ -168,17 +176,33 @@ class Simulation {
 #pragma omp atomic write
         moved_ = true;
       }
+      if (runs_threads_ == threads) {  // else the single block below sets every run
+        pair_runs_.reset_run(me, chunk_summary_.size());
+        gather_runs_.reset_run(me, gather_blocks());
+      }
+      if (me == 0) {
+        eval_time_ = t;
+        shared_error_ = side_failure_ = nullptr;
+        side_failure_key_ = std::numeric_limits<std::size_t>::max();
+        non_finite_ = side_non_finite_ = false;
+      }
     }
 #pragma omp barrier
+    // Every thread reads the same flags: they are cleared only after the next barrier.
+    if (rebuild_next_ || moved_ || runs_threads_ != threads) {
 #pragma omp single
-    {
-      shared_error_ = nullptr;
-      keep_error(shared_error_, [&] { prepare_evaluation(t); });
+      keep_error(shared_error_, [&] { prepare_lists(t, threads); });
+      if (shared_error_) return false;
     }
-    if (shared_error_) return false;
-    evaluate_contacts(t);
+    evaluate_contacts(t);  // ends with a barrier: every load is in
+#pragma omp single nowait
+    keep_error(shared_error_, [&] { finish_contacts(threads); });
+    gather_contacts();
+#pragma omp barrier
+    if (non_finite_ || side_non_finite_) {
 #pragma omp single
-    keep_error(shared_error_, [&] { finish_contacts(); });
+      if (!shared_error_) keep_error(shared_error_, [&] { report_non_finite(); });
+    }
     if (shared_error_) return false;
     if (c_.local_damping > 0) damp();
     return true;
@@ -533,27 +557,22 @@ class Simulation {
     }
   }
 
-  // The list check and rebuild, and the per-evaluation sizes (one thread).
-  void prepare_evaluation(double t) {
-    eval_time_ = t;
-    const bool moved = std::exchange(moved_, false);
-    if (rebuild_next_ || moved) {
+  // The rebuild when the list check failed or one was requested, and the work runs of the team
+  // (one thread).
+  void prepare_lists(double t, std::size_t threads) {
+    if (rebuild_next_ || moved_) {
       rebuild(t);
-      rebuild_next_ = false;
       if (!pending_import_.empty()) {
         (void)import_history(pending_import_);
         pending_import_.clear();
       }
     }
-    pending_ = {};
-    side_failure_ = nullptr;
-    side_failure_key_ = std::numeric_limits<std::size_t>::max();
-    non_finite_ = side_non_finite_ = false;
     chunk_summary_.resize((nb_.pairs().size() + chunk - 1) / chunk);
-    const auto threads = std::size_t(omp_get_num_threads());
     pair_runs_.reset(chunk_summary_.size(), threads);
-    gather_runs_.reset((p_.size() + gather_block - 1) / gather_block, threads);
-    if (c_.local_damping > 0) damp_removed_.assign((p_.size() + chunk - 1) / chunk, 0.0);
+    gather_runs_.reset(gather_blocks(), threads);
+  }
+  [[nodiscard]] std::size_t gather_blocks() const noexcept {
+    return (p_.size() + gather_block - 1) / gather_block;
   }
 
   // Called by every thread of the region. First the wall and punch contacts of its share of the
@@ -566,7 +585,7 @@ class Simulation {
   // whoever computes them. Ends with a barrier.
   void evaluate_contacts(double t) {
     const auto pairs = nb_.pairs();
-    const std::size_t np = pairs.size(), n = p_.size();
+    const std::size_t np = pairs.size();
     const PairParticles view{packed_.data(), p_.omega.data()};
     const PairRadii radii{pair_ri_.data(), pair_rj_.data(), pair_r_eff_.data()};
     const auto& coeff = pair_coeff_;
@@ -585,6 +604,14 @@ class Simulation {
       summary[ch] = evaluate_pairs<PairModel>(coeff, dt, view, radii, pp, h, next, load, ch * chunk,
                                               std::min(np, (ch + 1) * chunk));
 #pragma omp barrier
+  }
+
+  // Called by every thread of the region after evaluate_contacts: particle blocks (StealingRuns)
+  // gathered with their side loads. No barrier.
+  void gather_contacts() {
+    const std::size_t n = p_.size();
+    const PairLoads load{load_fx_.data(), load_fy_.data(), load_ti_.data(), load_tj_.data()};
+    const auto me = std::size_t(omp_get_thread_num());
     bool finite = true, sides_finite = true;
     for (std::size_t b; (b = gather_runs_.next(me)) != StealingRuns::none;) {
       const std::size_t first = b * gather_block, last = std::min(n, first + gather_block);
@@ -600,7 +627,6 @@ class Simulation {
 #pragma omp atomic write
       side_non_finite_ = true;
     }
-#pragma omp barrier
   }
 
   // The wall and punch candidates of the particles [first, last) (both lists are sorted by
@@ -692,9 +718,13 @@ class Simulation {
     pending_.work_punch = on_particles.dot(punch_->velocity) * c_.dt;
   }
 
-  // After the gather (one thread): the side sums and the chunk summaries in fixed order, then the
-  // checks.
-  void finish_contacts() {
+  // One thread, while the others gather (it reads only what the pair barrier completed): the
+  // flags the evaluation started from are cleared, the side sums and chunk summaries taken in
+  // fixed order, the pair and side checks made.
+  void finish_contacts(std::size_t threads) {
+    moved_ = rebuild_next_ = false;
+    runs_threads_ = threads;
+    pending_ = {};
     sum_sides();
     std::size_t contacts = 0, coincident = 0;
     double worst = 0;
@@ -708,6 +738,9 @@ class Simulation {
     stats_.max_overlap_ratio = worst;
     if (coincident > 0 || worst > c_.max_overlap_ratio) report_pair_failure();
     if (side_failure_) std::rethrow_exception(std::exchange(side_failure_, nullptr));
+  }
+  // After the gather (one thread), when a gathered total is not finite.
+  void report_non_finite() const {
     if (non_finite_) find_non_finite();  // the flag may be an overflow of fx + fy + tq alone
     if (!side_non_finite_) return;
     for (std::size_t c = 0; c < wall_cand_.size(); ++c) check_finite(wall_cand_[c].particle);
@@ -895,6 +928,7 @@ class Simulation {
   typename WallModel::Coefficients wall_coeff_, punch_coeff_;
   std::vector<PairBatchSummary> chunk_summary_;
   StealingRuns pair_runs_, gather_runs_;  // pair chunks and gather blocks, per evaluation
+  std::size_t runs_threads_ = 0;          // the team the runs were last set for
   std::vector<double> damp_removed_;
 
   Pending pending_;
