@@ -6,6 +6,7 @@
 
 #include <cstddef>
 #include <span>
+#include <utility>
 
 #include "../kernels/openmp.hpp"
 #include "system.hpp"
@@ -34,6 +35,34 @@ inline void kick_drift(const DofBlock& b, double h, double dt) noexcept {
   const double* __restrict f = b.force;
   VDEM_PRAGMA(omp for simd schedule(static) nowait)
   for (std::size_t i = 0; i < b.n; ++i) {
+    v[i] += h * w[i] * f[i];
+    q[i] += dt * v[i];
+  }
+}
+
+// This thread's contiguous share [begin, end) of n elements: n t / T to n (t + 1) / T for thread t
+// of a team of T; outside a region, all of them. A SharedForceSystem may rely on it (see
+// integrators/system.hpp).
+[[nodiscard]] inline std::pair<std::size_t, std::size_t> thread_share(std::size_t n) noexcept {
+#if defined(_OPENMP)
+  const auto threads = std::size_t(omp_get_num_threads());
+  const auto me = std::size_t(omp_get_thread_num());
+  return {n * me / threads, n * (me + 1) / threads};
+#else
+  return {0, n};
+#endif
+}
+
+// kick_drift on this thread's share of the block's elements (thread_share), with no work-sharing
+// construct: the elements each thread moves are known to the system it moves.
+inline void kick_drift_share(const DofBlock& b, double h, double dt) noexcept {
+  double* __restrict q = b.q;
+  double* __restrict v = b.v;
+  const double* __restrict w = b.inv_mass;
+  const double* __restrict f = b.force;
+  const auto [begin, end] = thread_share(b.n);
+  VDEM_PRAGMA(omp simd)
+  for (std::size_t i = begin; i < end; ++i) {
     v[i] += h * w[i] * f[i];
     q[i] += dt * v[i];
   }

@@ -32,7 +32,9 @@ concept MechanicalSystem = requires(S& s, double t) {
 // forces complete). An error is kept rather than thrown out of the region: every thread gets
 // false, and rethrow_shared_failure(), called after the region, throws it. Called outside any
 // region, compute_forces_shared is compute_forces on one thread. Two calls in one region need a
-// barrier between them (velocity Verlet makes one call per region).
+// barrier between them (velocity Verlet makes one call per region). Before a call, each thread
+// may have moved its integrators::thread_share of every block with no barrier after: the system
+// may read those elements on that thread at once, and synchronises before reading others.
 template <class S>
 concept SharedForceSystem = MechanicalSystem<S> && requires(S& s, double t) {
   { s.compute_forces_shared(t) } -> std::same_as<bool>;

@@ -30,13 +30,14 @@ struct VelocityVerlet {
   template <MechanicalSystem S>
   void step(S& s, double t, double dt) {
     if constexpr (SharedForceSystem<S>) {
-      // The whole step in one parallel region: the kicks and drift share their elements among
-      // the threads exactly as kick_drift_all and kick_all do, so the result is the same.
+      // The whole step in one parallel region. Each thread kicks and drifts its thread_share of
+      // every block, and the system synchronises before it reads other threads' elements (the
+      // SharedForceSystem contract); the last kick shares the elements as kick_all does. Every
+      // element is updated alone, so the result is the same.
       const auto& blocks = s.dof_blocks();
       const std::span<const DofBlock> bs(blocks);
       auto whole_step = [&] {
-        for (const DofBlock& b : bs) integrators::kick_drift(b, 0.5 * dt, dt);
-        VDEM_PRAGMA_THREADS(omp barrier)
+        for (const DofBlock& b : bs) integrators::kick_drift_share(b, 0.5 * dt, dt);
         if (s.compute_forces_shared(t + dt)) {
           VDEM_PRAGMA_THREADS(omp single nowait)
           s.commit();

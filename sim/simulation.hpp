@@ -538,12 +538,10 @@ class Simulation {
   }
 
   // This thread's contiguous share of the particles, [begin, end): the packing, the list check
-  // and the gather use it (close to the kicks' static schedule); outside a region, all of them.
+  // and the side contacts use it. It is the share velocity Verlet's one-region step kick-drifts
+  // on this thread (integrators::thread_share), so the packing needs no barrier before it.
   [[nodiscard]] std::pair<std::size_t, std::size_t> my_particles() const noexcept {
-    const std::size_t n = p_.size();
-    const auto threads = std::size_t(omp_get_num_threads());
-    const auto me = std::size_t(omp_get_thread_num());
-    return {n * me / threads, n * (me + 1) / threads};
+    return integrators::thread_share(p_.size());
   }
 
   // Run f, keeping an exception it throws in `error` (an exception may not leave a parallel
