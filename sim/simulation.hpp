@@ -165,7 +165,8 @@ class Simulation {
     const auto me = std::size_t(omp_get_thread_num());
     const auto threads = std::size_t(omp_get_num_threads());
     // The pair kernel's packed kinematics and the list check, each thread on its share of the
-    // particles (the kicks' static partition, so the data it reads are those it has just moved).
+    // particles (integrators::thread_share: those velocity Verlet's step has just kick-drifted
+    // on this thread).
     // The per-evaluation state is reset here too: nothing reads it again before the barrier.
     {
       const double travel = punch_travel_since_build(t);
@@ -574,7 +575,7 @@ class Simulation {
   }
 
   // Called by every thread of the region. First the wall and punch contacts of its share of the
-  // particles (the kicks' static partition), then pair chunks, then (once every load is in)
+  // particles (my_particles), then pair chunks, then (once every load is in)
   // particle blocks to gather, with their side loads. The chunks and blocks are StealingRuns:
   // each thread starts on the contiguous run of the particles it kicks, so their data stay in its
   // cache (on the 2-core VM measured, chunks shared round-robin moved data between the cores at
