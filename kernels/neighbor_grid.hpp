@@ -29,7 +29,6 @@
 #include <vector>
 
 #include "buffers.hpp"
-
 #include "openmp.hpp"
 
 namespace vdem {

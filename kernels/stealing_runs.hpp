@@ -39,13 +39,12 @@ class StealingRuns {
       runs_[t].ends.store(pack(n * t / threads, n * (t + 1) / threads), std::memory_order_relaxed);
   }
 
-  // Thread `me` (< threads()), with a barrier before any thread calls next(): its own run set
-  // again for n items, as reset(n, threads()) sets it.
+  // Thread `me` (< the threads of the last reset), with a barrier before any thread calls next():
+  // its own run set again for n items, as reset(n, threads) sets it.
   void reset_run(std::size_t me, std::size_t n) noexcept {
     runs_[me].ends.store(pack(n * me / threads_, n * (me + 1) / threads_),
                          std::memory_order_relaxed);
   }
-  [[nodiscard]] std::size_t threads() const noexcept { return threads_; }
 
   // Thread `me` (< threads): its next item, or `none` when every run is empty. Each item is
   // returned exactly once over all the threads.

@@ -23,6 +23,16 @@ namespace {
 
 using Sim = Simulation<PaperModel, NoRollingModel>;
 
+// Particle k as a disk of radius R (density 0.2476, unit thickness).
+void set_disk(Particles& p, std::size_t k, double R) {
+  const double m = 0.2476 * M_PI * R * R;
+  p.radius[k] = R;
+  p.mass[k] = m;
+  p.inv_mass[k] = 1 / m;
+  p.inv_inertia[k] = 1 / (0.5 * m * R * R);
+  p.id[k] = std::uint32_t(k);
+}
+
 // A jittered hexagonal bed of 80 x 60 disks (R ~ 0.05, 2 % overlaps), random small velocities,
 // under gravity, on three walls, with a punch pressing on its top.
 Sim make_bed(double damping) {
@@ -35,17 +45,12 @@ Sim make_bed(double damping) {
   std::size_t k = 0;
   for (int row = 0; row < ny; ++row)
     for (int col = 0; col < nx; ++col, ++k) {
-      p.radius[k] = 0.05 * (1 + 0.01 * u(rng));
+      set_disk(p, k, 0.05 * (1 + 0.01 * u(rng)));
       p.x[k] = 0.06 + a * (col + 0.5 * (row % 2)) + 0.002 * u(rng);
       p.y[k] = 0.06 + a * std::sqrt(3.0) / 2 * row + 0.002 * u(rng);
       p.vx[k] = 0.05 * u(rng);
       p.vy[k] = 0.05 * u(rng);
       p.omega[k] = 1.0 * u(rng);
-      const double m = 0.2476 * M_PI * p.radius[k] * p.radius[k];
-      p.mass[k] = m;
-      p.inv_mass[k] = 1 / m;
-      p.inv_inertia[k] = 1 / (0.5 * m * p.radius[k] * p.radius[k]);
-      p.id[k] = std::uint32_t(k);
     }
   Sim::Config c;
   c.pair = {{3000, 10}, {3000, 0.1}, {50, 0.1, 1, 0}};
@@ -155,14 +160,9 @@ TEST(Threads, SideContactFailureIsTheOneThreadError) {
   Particles p;
   p.resize(std::size_t(nx * ny));
   for (std::size_t k = 0; k < p.size(); ++k) {
-    p.radius[k] = R;
+    set_disk(p, k, R);
     p.x[k] = 0.1 + a * double(k % nx);
     p.y[k] = 0.1 + a * double(k / nx);
-    const double m = 0.2476 * M_PI * R * R;
-    p.mass[k] = m;
-    p.inv_mass[k] = 1 / m;
-    p.inv_inertia[k] = 1 / (0.5 * m * R * R);
-    p.id[k] = std::uint32_t(k);
   }
   const std::size_t last = p.size() - 1;
   // A wall across the top-right corner overlaps only the last particle, by 0.1 R.
