@@ -26,10 +26,11 @@ RC_GTEST_PROP(StealingRunsProperty, EveryItemExactlyOnceOnRealThreads, ()) {
     std::vector<std::jthread> pool;
     for (std::size_t t = 0; t < threads; ++t)
       pool.emplace_back([&, t] {
-        volatile int sink = 0;
+        // Unsigned, so that the busy sum may wrap: over 3000 items it exceeds any int.
+        volatile unsigned sink = 0;
         for (std::size_t k; (k = runs.next(t)) != StealingRuns::none;) {
           got[t].push_back(k);
-          for (int w = 0; w < work[t]; ++w) sink = sink + w;
+          for (int w = 0; w < work[t]; ++w) sink = sink + static_cast<unsigned>(w);
         }
       });
   }
