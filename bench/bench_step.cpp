@@ -20,8 +20,9 @@
 // BM_StepThreads/T       BM_Step with PaperModel on T threads (wall time); speedup = 1-thread wall
 // /
 //                        T-thread wall of the runs just before it, in the same process
-// BM_HostCeiling/2       the speed-up two threads can have on this machine now (counter
-//                        `ceiling`): independent L1-resident multiply-add sweeps, 1 vs 2 threads
+// BM_HostCeiling/2       the speed-up two threads can have on this machine now: independent
+//                        multiply-add sweeps, 1 vs 2 threads, L1-resident (`ceiling`) and over
+//                        half the step's data per thread (`stream_ceiling`)
 // BM_StepPerN/N          cost per particle-step for N disks on a jittered hexagonal lattice
 //                        (nearly monodisperse, R = a/2 (1 + U[-0.01, 0.01]), ~3 contacts per disk,
 //                        overlaps <= 2 % of R), no gravity, no walls, no punch, small random
@@ -172,23 +173,25 @@ void BM_StepThreads(benchmark::State& state) {
 }
 
 // The 2-core speed-up the machine allows at the moment, to read BM_StepThreads against: two
-// threads each run a multiply-add sweep over an L1-resident array of their own (no shared data,
-// no synchronisation inside), against one thread doing one of them alone.
-// ceiling = 2 x (1-thread time) / (2-thread time): 2 on two free cores, less when the host
-// shares them.
+// threads each run a multiply-add sweep over an array of their own (no shared data, no
+// synchronisation inside), against one thread doing one of them alone.
+//   ceiling        = 2 x (1-thread time) / (2-thread time) with 16 KB per thread (L1-resident):
+//                    2 on two free cores, less when the host shares them;
+//   stream_ceiling = the same with 2 MB per thread, about half of what one step of the 7503-disk
+//                    bed streams (20.3k candidate pairs x ~148 B of index, radii, history read and
+//                    written, loads written and gathered, plus ~112 B x 7503 of particle arrays:
+//                    ~3.9 MB). A step that streams its data can scale no better than this.
 void BM_HostCeiling(benchmark::State& state) {
-  constexpr std::size_t n = 2048;  // 16 KB per thread
-  constexpr int sweeps = 20000;
-  constexpr std::size_t stride = n + 64;  // a gap of 512 bytes: no cache line is shared
-  std::vector<double> buf(2 * stride, 1.0);
-  auto sweep = [](double* a) {
-    for (int r = 0; r < sweeps; ++r)
-      for (std::size_t i = 0; i < n; ++i) a[i] = a[i] * 0.9999 + 0.5;
-    benchmark::DoNotOptimize(a);
-    benchmark::ClobberMemory();
-  };
-  double one = 0, two = 0;
-  for (auto _ : state) {
+  auto ceiling = [](std::size_t n, int sweeps, double& one, double& two) {
+    const std::size_t stride = n + 64;  // a gap of 512 bytes: no cache line is shared
+    std::vector<double> buf(2 * stride, 1.0);
+    auto sweep = [n, sweeps](double* a) {
+      for (int r = 0; r < sweeps; ++r) {
+        for (std::size_t i = 0; i < n; ++i) a[i] = a[i] * 0.9999 + 0.5;
+        benchmark::DoNotOptimize(a);
+        benchmark::ClobberMemory();
+      }
+    };
     auto start = Clock::now();
     sweep(buf.data());
     one += std::chrono::duration<double>(Clock::now() - start).count();
@@ -196,8 +199,14 @@ void BM_HostCeiling(benchmark::State& state) {
 #pragma omp parallel num_threads(2)
     sweep(buf.data() + stride * std::size_t(omp_get_thread_num() % 2));
     two += std::chrono::duration<double>(Clock::now() - start).count();
+  };
+  double one = 0, two = 0, stream_one = 0, stream_two = 0;
+  for (auto _ : state) {
+    ceiling(2048, 20000, one, two);                // 16 KB per thread
+    ceiling(262144, 160, stream_one, stream_two);  // 2 MB per thread, the same element count
   }
   state.counters["ceiling"] = two > 0 ? 2 * one / two : 0;
+  state.counters["stream_ceiling"] = stream_two > 0 ? 2 * stream_one / stream_two : 0;
 }
 
 using LatticeSim = vdem::Simulation<vdem::PaperModel, vdem::NoRollingModel>;
