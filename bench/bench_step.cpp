@@ -278,13 +278,14 @@ void register_all() {
       ->UseRealTime()
       ->Unit(benchmark::kMillisecond)
       ->MinTime(0.5);
-  benchmark::RegisterBenchmark("BM_StepPerN", BM_StepPerN)
-      ->Arg(1000)
-      ->Arg(10000)
-      ->Arg(100000)
-      ->Arg(1000000)
-      ->Unit(benchmark::kMillisecond)
-      ->Iterations(200);
+  // At least 2e6 particle-steps per size (200 steps from 1e4 up, 2,000 at 1e3): 200 steps of
+  // 1,000 disks were ~5 ms, and one such run read anything from 21 to 50 ns. Not more: the free
+  // lattice spreads, and its edge disks leave the domain after ~6,900 steps at 1e3.
+  for (const std::int64_t n : {1000, 10000, 100000, 1000000})
+    benchmark::RegisterBenchmark("BM_StepPerN", BM_StepPerN)
+        ->Arg(n)
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(std::max<std::int64_t>(200, 2'000'000 / n));
 }
 
 }  // namespace
