@@ -182,9 +182,20 @@ void BM_StepThreads(benchmark::State& state) {
 //                    written, loads written and gathered, plus ~112 B x 7503 of particle arrays:
 //                    ~3.9 MB). A step that streams its data can scale no better than this.
 void BM_HostCeiling(benchmark::State& state) {
-  auto ceiling = [](std::size_t n, int sweeps, double& one, double& two) {
-    const std::size_t stride = n + 64;  // a gap of 512 bytes: no cache line is shared
-    std::vector<double> buf(2 * stride, 1.0);
+  // Each size's two arrays, allocated and filled once, a gap of 512 bytes apart (no cache line is
+  // shared).
+  constexpr std::size_t gap = 64;
+  struct Sweeps {
+    std::size_t n;
+    int sweeps;
+    std::vector<double> buf = std::vector<double>(2 * (n + gap), 1.0);
+  };
+  Sweeps small{2048, 20000};  // 16 KB per thread
+  Sweeps large{262144, 160};  // 2 MB per thread, the same element count
+  auto ceiling = [](Sweeps& s, double& one, double& two) {
+    const std::size_t n = s.n, stride = n + gap;
+    const int sweeps = s.sweeps;
+    double* buf = s.buf.data();
     auto sweep = [n, sweeps](double* a) {
       for (int r = 0; r < sweeps; ++r) {
         for (std::size_t i = 0; i < n; ++i) a[i] = a[i] * 0.9999 + 0.5;
@@ -193,17 +204,17 @@ void BM_HostCeiling(benchmark::State& state) {
       }
     };
     auto start = Clock::now();
-    sweep(buf.data());
+    sweep(buf);
     one += std::chrono::duration<double>(Clock::now() - start).count();
     start = Clock::now();
 #pragma omp parallel num_threads(2)
-    sweep(buf.data() + stride * std::size_t(omp_get_thread_num() % 2));
+    sweep(buf + stride * std::size_t(omp_get_thread_num() % 2));
     two += std::chrono::duration<double>(Clock::now() - start).count();
   };
   double one = 0, two = 0, stream_one = 0, stream_two = 0;
   for (auto _ : state) {
-    ceiling(2048, 20000, one, two);                // 16 KB per thread
-    ceiling(262144, 160, stream_one, stream_two);  // 2 MB per thread, the same element count
+    ceiling(small, one, two);
+    ceiling(large, stream_one, stream_two);
   }
   state.counters["ceiling"] = two > 0 ? 2 * one / two : 0;
   state.counters["stream_ceiling"] = stream_two > 0 ? 2 * stream_one / stream_two : 0;

@@ -35,8 +35,7 @@ class StealingRuns {
       capacity_ = threads;
     }
     threads_ = threads;
-    for (std::size_t t = 0; t < threads; ++t)
-      runs_[t].ends.store(pack(n * t / threads, n * (t + 1) / threads), std::memory_order_relaxed);
+    for (std::size_t t = 0; t < threads; ++t) reset_run(t, n);
   }
 
   // Thread `me` (< the threads of the last reset), with a barrier before any thread calls next():
