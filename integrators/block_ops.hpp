@@ -92,12 +92,9 @@ template <class S, class F>
 void on_all_blocks(S& s, F&& f) noexcept {
   const auto& blocks = s.dof_blocks();  // binds a returned-by-value container for the loop
   const std::span<const DofBlock> bs(blocks);
-  if (!use_threads(bs)) {
+  run_region(use_threads(bs), [&] {
     for (const DofBlock& b : bs) f(b);
-    return;
-  }
-  VDEM_PRAGMA_THREADS(omp parallel)
-  for (const DofBlock& b : bs) f(b);
+  });
 }
 
 template <class S>

@@ -44,12 +44,7 @@ struct VelocityVerlet {
           for (const DofBlock& b : bs) integrators::kick(b, 0.5 * dt);
         }
       };
-      if (integrators::use_threads(bs)) {
-        VDEM_PRAGMA_THREADS(omp parallel)
-        whole_step();
-      } else {
-        whole_step();  // the same code on this thread, no team
-      }
+      run_region(integrators::use_threads(bs), whole_step);
       s.rethrow_shared_failure();
     } else {
       integrators::kick_drift_all(s, 0.5 * dt, dt);

@@ -36,4 +36,28 @@ namespace vdem {
 #endif
 }
 
+// f() as the body of a parallel region. With `threads`, a region of its own on all threads;
+// without, on the calling thread alone: directly when no parallel region is active (f's orphaned
+// barriers, single blocks and shared loops then bind to no team and cost nothing), else in a
+// nested one-thread region. A caller stepping several simulations side by side, one per thread of
+// its own region, would otherwise have those constructs bind to its team: threads of different
+// simulations waiting at each other's barriers, or sharing each other's loops.
+template <class F>
+void run_region(bool threads, F&& f) {
+#if defined(_OPENMP)
+  if (threads) {
+#pragma omp parallel
+    f();
+    return;
+  }
+  if (omp_in_parallel()) {
+#pragma omp parallel num_threads(1)
+    f();
+    return;
+  }
+#endif
+  (void)threads;
+  f();
+}
+
 }  // namespace vdem

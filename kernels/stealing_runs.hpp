@@ -14,6 +14,7 @@
 #include <limits>
 #include <memory>
 #include <stdexcept>
+#include <utility>
 
 namespace vdem {
 
@@ -22,9 +23,26 @@ class StealingRuns {
   static constexpr std::size_t none = std::numeric_limits<std::size_t>::max();
 
   StealingRuns() = default;
-  // A copy starts empty: the runs are set by reset() before every use.
-  StealingRuns(const StealingRuns&) : StealingRuns() {}
-  StealingRuns& operator=(const StealingRuns&) { return *this; }
+  // A copy has the same threads and runs (the atomics are read relaxed: copy between regions), so
+  // that reset_run() may be called on it as on the original.
+  StealingRuns(const StealingRuns& o) { *this = o; }
+  StealingRuns& operator=(const StealingRuns& o) {
+    if (this == &o) return *this;
+    runs_ = o.capacity_ ? std::make_unique<Run[]>(o.capacity_) : nullptr;
+    capacity_ = o.capacity_;
+    threads_ = o.threads_;
+    for (std::size_t t = 0; t < capacity_; ++t)
+      runs_[t].ends.store(o.runs_[t].ends.load(std::memory_order_relaxed),
+                          std::memory_order_relaxed);
+    return *this;
+  }
+  StealingRuns(StealingRuns&& o) noexcept { *this = std::move(o); }
+  StealingRuns& operator=(StealingRuns&& o) noexcept {  // o is left empty, as a new one
+    runs_ = std::move(o.runs_);
+    capacity_ = std::exchange(o.capacity_, 0);
+    threads_ = std::exchange(o.threads_, 0);
+    return *this;
+  }
 
   // One thread, with a barrier before the others call next(): items [0, n) in `threads` runs.
   void reset(std::size_t n, std::size_t threads) {

@@ -125,10 +125,6 @@ class Simulation {
       if (!(p_.radius[k] > 0) || !std::isfinite(p_.radius[k]))
         throw Error("particle id " + std::to_string(p_.id[k]) + " has radius " +
                     std::to_string(p_.radius[k]) + ": expected a finite number > 0");
-    blocks_[0] = {p_.x.data(), p_.vx.data(), p_.inv_mass.data(), p_.fx.data(), p_.size()};
-    blocks_[1] = {p_.y.data(), p_.vy.data(), p_.inv_mass.data(), p_.fy.data(), p_.size()};
-    blocks_[2] = {p_.angle.data(), p_.omega.data(), p_.inv_inertia.data(), p_.torque.data(),
-                  p_.size()};
     packed_.resize(p_.size());
     weight_x_.resize(p_.size());
     weight_y_.resize(p_.size());
@@ -140,15 +136,18 @@ class Simulation {
   }
 
   // --- MechanicalSystem ---------------------------------------------------------------------
-  [[nodiscard]] std::span<const DofBlock> dof_blocks() const noexcept { return blocks_; }
+  // Built at every call, never stored: a copy or a move of the simulation, or particles() resized,
+  // leaves no block pointing at other arrays.
+  [[nodiscard]] std::array<DofBlock, 3> dof_blocks() noexcept {
+    return {DofBlock{p_.x.data(), p_.vx.data(), p_.inv_mass.data(), p_.fx.data(), p_.size()},
+            DofBlock{p_.y.data(), p_.vy.data(), p_.inv_mass.data(), p_.fy.data(), p_.size()},
+            DofBlock{p_.angle.data(), p_.omega.data(), p_.inv_inertia.data(), p_.torque.data(),
+                     p_.size()}};
+  }
 
   void compute_forces(double t) {
-    if (integrators::use_threads(blocks_)) {
-#pragma omp parallel
-      (void)compute_forces_shared(t);
-    } else {
-      (void)compute_forces_shared(t);  // no team: its barriers and single blocks cost nothing
-    }
+    run_region(integrators::use_threads(dof_blocks()),
+               [this, t] { (void)compute_forces_shared(t); });
     rethrow_shared_failure();
   }
 
@@ -896,7 +895,6 @@ class Simulation {
   std::vector<HalfPlane> walls_;
   std::optional<PunchBody> punch_;
   Config c_;
-  std::array<DofBlock, 3> blocks_{};
   std::vector<double> weight_x_, weight_y_;  // [F] m g per particle
   std::vector<PackedKinematics> packed_;     // x, y, vx, vy for the pair kernel (each evaluation)
 

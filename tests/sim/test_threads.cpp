@@ -9,6 +9,7 @@
 #include <omp.h>
 
 #include <cmath>
+#include <memory>
 #include <random>
 #include <string>
 #include <vector>
@@ -148,6 +149,53 @@ TEST(Threads, OneRegionStepIsThePlainCompositionBitwise) {
   ASSERT_GT(shared.ledger.damping, 0.0);  // the damped path, the largest shared evaluation
   expect_bitwise_equal(shared, run(2, 0.7, steps, true));
   expect_bitwise_equal(run(1, 0, steps), run(1, 0, steps, true));
+}
+
+// A copy of a simulation mid-run owns all its state: with the original gone, it steps on on two
+// threads bitwise as the uncopied run does (its blocks point at its own arrays, its work runs
+// are set for the team that last evaluated it).
+TEST(Threads, CopyOfASteppedSimulationStepsOnAsTheOriginal) {
+  constexpr int steps = 60;
+  const Outcome straight = run(2, 0, steps);
+  omp_set_num_threads(2);
+  VelocityVerlet vv;
+  auto original = std::make_unique<Sim>(make_bed(0));
+  vv.initialize(*original, 0);
+  const double dt = original->config().dt;
+  for (int s = 0; s < steps / 2; ++s) vv.step(*original, s * dt, dt);
+  Sim copy = *original;
+  original.reset();
+  for (int s = steps / 2; s < steps; ++s) vv.step(copy, s * dt, dt);
+  omp_set_num_threads(1);
+  expect_bitwise_equal(straight,
+                       {copy.particles(), copy.punch_load(), copy.ledger(), copy.stats()});
+}
+
+// A code that embeds vdem may step several simulations side by side, one per thread of its own
+// parallel region. Each must then run as if alone: its barriers, single blocks and shared loops
+// bound to a team of its own, not to the caller's (which deadlocked or split one simulation's
+// loops between two simulations' threads). Both with one thread asked for (the step runs without
+// a region of its own) and with two (its region is nested, so one thread).
+TEST(Threads, SimulationsSideBySideInACallersRegionEachRunAsAlone) {
+  constexpr int steps = 100;
+  const Outcome alone = run(1, 0, steps);
+  for (const int inner : {1, 2}) {
+    std::vector<Sim> sims;
+    for (int k = 0; k < 2; ++k) sims.push_back(make_bed(0));
+    omp_set_num_threads(inner);
+#pragma omp parallel num_threads(2)
+    {
+      Sim& sim = sims[std::size_t(omp_get_thread_num())];
+      VelocityVerlet vv;
+      vv.initialize(sim, 0);
+      for (int s = 0; s < steps; ++s) vv.step(sim, s * sim.config().dt, sim.config().dt);
+    }
+    omp_set_num_threads(1);
+    for (const Sim& sim : sims) {
+      SCOPED_TRACE("inner threads " + std::to_string(inner));
+      expect_bitwise_equal(alone, {sim.particles(), sim.punch_load(), sim.ledger(), sim.stats()});
+    }
+  }
 }
 
 // The rigid-side contacts run on the threads that own their particles, so two threads can fail
