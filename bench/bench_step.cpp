@@ -15,19 +15,20 @@
 //   wall_ns_pps       = wall-clock ns per particle-step of the timed loop (always wall time);
 //   contacts, pairs   = touching pairs and Verlet candidate pairs at the end of the run.
 //
-// BM_Step<Model>         one velocity Verlet step (kick, drift, compute_forces, commit, kick), 1
-// thread BM_ComputeForces<Model> compute_forces only, same state every call (no rebuild, no commit)
-// BM_StepThreads/T       BM_Step with PaperModel on T threads (wall time); speedup = 1-thread wall
-// /
-//                        T-thread wall of the runs just before it, in the same process
-// BM_HostCeiling/2       the speed-up two threads can have on this machine now: independent
-//                        multiply-add sweeps, 1 vs 2 threads, L1-resident (`ceiling`) and over
-//                        half the step's data per thread (`stream_ceiling`)
-// BM_StepPerN/N          cost per particle-step for N disks on a jittered hexagonal lattice
-//                        (nearly monodisperse, R = a/2 (1 + U[-0.01, 0.01]), ~3 contacts per disk,
-//                        overlaps <= 2 % of R), no gravity, no walls, no punch, small random
-//                        velocities
-//                        (|v| <= 0.01 in/s); PaperModel, 1 thread.
+// BM_Step<Model>          one velocity Verlet step (kick, drift, compute_forces, commit, kick),
+//                         1 thread
+// BM_ComputeForces<Model> compute_forces only, same state every call (no rebuild, no commit)
+// BM_StepThreads/T        BM_Step with PaperModel on T threads (wall time); speedup = 1-thread
+//                         wall / T-thread wall of the runs just before it, in the same process
+// BM_StepSideBySide/2     two independent 1-thread runs at once, one per core: pair_ceiling, the
+//                         most two cores give this step on this host now (nothing shared)
+// BM_HostCeiling/2        the speed-up two threads can have on this machine now: independent
+//                         multiply-add sweeps, 1 vs 2 threads, L1-resident (`ceiling`) and over
+//                         half the step's data per thread (`stream_ceiling`)
+// BM_StepPerN/N           cost per particle-step for N disks on a jittered hexagonal lattice
+//                         (nearly monodisperse, R = a/2 (1 + U[-0.01, 0.01]), ~3 contacts per
+//                         disk, overlaps <= 2 % of R), no gravity, no walls, no punch, small
+//                         random velocities (|v| <= 0.01 in/s); PaperModel, 1 thread.
 #include <benchmark/benchmark.h>
 #include <omp.h>
 
@@ -220,6 +221,41 @@ void BM_HostCeiling(benchmark::State& state) {
   state.counters["stream_ceiling"] = stream_two > 0 ? 2 * stream_one / stream_two : 0;
 }
 
+// Two independent one-thread runs of the same case side by side, one on each thread of a 2-thread
+// team (each step then runs in a nested one-thread region, vdem::run_region), `batch` steps each
+// per iteration. Nothing is shared, so
+// this is the most two cores give this step on this host now, to read BM_StepThreads/2 against:
+//   pair_ceiling = 2 x (1-thread wall per step of BM_StepThreads/1 just before) / (wall per
+//                  batch / batch): 2 on two free, equal cores; 1 + s when one runs at s x the other
+//                  (each run's batch waits for the slower one).
+void BM_StepSideBySide(benchmark::State& state) {
+  constexpr std::size_t batch = 50;
+  omp_set_num_threads(1);
+  std::unique_ptr<PunchSim<vdem::PaperModel>> sims[2] = {
+      punch_simulation<vdem::PaperModel>("km-50.toml"),
+      punch_simulation<vdem::PaperModel>("km-50.toml")};
+  std::size_t steps = 0;
+  const auto start = Clock::now();
+  for (auto _ : state) {
+#pragma omp parallel num_threads(2)
+    {
+      auto& sim = *sims[omp_get_thread_num() % 2];
+      const double dt = sim.config().dt;
+      vdem::VelocityVerlet stepper;
+      for (std::size_t k = 0; k < batch; ++k) stepper.step(sim, double(steps + k) * dt, dt);
+    }
+    steps += batch;
+  }
+  const double wall = std::chrono::duration<double>(Clock::now() - start).count();
+  report(state, *sims[0], wall, steps);
+  state.counters["per_particle_step"] = benchmark::Counter(  // per step of one run, not per batch
+      double(sims[0]->particles().size() * batch),
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  const double per_step = steps ? wall / double(steps) : 0;
+  if (g_one_thread_wall > 0 && per_step > 0)
+    state.counters["pair_ceiling"] = 2 * g_one_thread_wall / per_step;
+}
+
 using LatticeSim = vdem::Simulation<vdem::PaperModel, vdem::NoRollingModel>;
 
 std::unique_ptr<LatticeSim> lattice_simulation(std::size_t n) {
@@ -283,6 +319,10 @@ void register_all() {
       ->Arg(2)
       ->UseRealTime()
       ->MeasureProcessCPUTime()
+      ->Unit(benchmark::kMillisecond)
+      ->MinTime(1.0);
+  benchmark::RegisterBenchmark("BM_StepSideBySide/2", BM_StepSideBySide)
+      ->UseRealTime()
       ->Unit(benchmark::kMillisecond)
       ->MinTime(1.0);
   benchmark::RegisterBenchmark("BM_HostCeiling/2", BM_HostCeiling)
