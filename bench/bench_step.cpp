@@ -24,7 +24,8 @@
 //                         most two cores give this step on this host now (nothing shared)
 // BM_HostCeiling/2        the speed-up two threads can have on this machine now: independent
 //                         multiply-add sweeps, 1 vs 2 threads, L1-resident (`ceiling`) and over
-//                         half the step's data per thread (`stream_ceiling`)
+//                         half the step's data per thread (`stream_ceiling`); `handoff_ns`, one
+//                         cache line moved between the cores
 // BM_StepPerN/N           cost per particle-step for N disks on a jittered hexagonal lattice
 //                         (nearly monodisperse, R = a/2 (1 + U[-0.01, 0.01]), ~3 contacts per
 //                         disk, overlaps <= 2 % of R), no gravity, no walls, no punch, small
@@ -33,6 +34,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -181,7 +183,9 @@ void BM_StepThreads(benchmark::State& state) {
 //   stream_ceiling = the same with 2 MB per thread, about half of what one step of the 7503-disk
 //                    bed streams (20.3k candidate pairs x ~148 B of index, radii, history read and
 //                    written, loads written and gathered, plus ~112 B x 7503 of particle arrays:
-//                    ~3.9 MB). A step that streams its data can scale no better than this.
+//                    ~3.9 MB). A step that streams its data can scale no better than this;
+//   handoff_ns     = the time to move one cache line from one core to the other (a ping-pong):
+//                    what each barrier, and each line of a stolen chunk, costs at least.
 void BM_HostCeiling(benchmark::State& state) {
   // Each size's two arrays, allocated and filled once, a gap of 512 bytes apart (no cache line is
   // shared).
@@ -212,19 +216,38 @@ void BM_HostCeiling(benchmark::State& state) {
     sweep(buf + stride * std::size_t(omp_get_thread_num() % 2));
     two += std::chrono::duration<double>(Clock::now() - start).count();
   };
-  double one = 0, two = 0, stream_one = 0, stream_two = 0;
+  // One cache line handed back and forth between the two threads: each waits for the other's
+  // write, so every handoff is one line moved from core to core.
+  constexpr int handoffs = 20000;
+  auto ping_pong = [](double& seconds) {
+    alignas(64) std::atomic<int> turn{0};
+    const auto start = Clock::now();
+#pragma omp parallel num_threads(2)
+    {
+      const int me = omp_get_thread_num() % 2;
+      for (int k = me; k < handoffs; k += 2) {
+        while (turn.load(std::memory_order_acquire) != k) {
+        }
+        turn.store(k + 1, std::memory_order_release);
+      }
+    }
+    seconds += std::chrono::duration<double>(Clock::now() - start).count();
+  };
+  double one = 0, two = 0, stream_one = 0, stream_two = 0, handoff = 0;
   for (auto _ : state) {
     ceiling(small, one, two);
     ceiling(large, stream_one, stream_two);
+    ping_pong(handoff);
   }
   state.counters["ceiling"] = two > 0 ? 2 * one / two : 0;
   state.counters["stream_ceiling"] = stream_two > 0 ? 2 * stream_one / stream_two : 0;
+  state.counters["handoff_ns"] = 1e9 * handoff / (double(handoffs) * double(state.iterations()));
 }
 
 // Two independent one-thread runs of the same case side by side, one on each thread of a 2-thread
 // team (each step then runs in a nested one-thread region, vdem::run_region), `batch` steps each
-// per iteration. Nothing is shared, so
-// this is the most two cores give this step on this host now, to read BM_StepThreads/2 against:
+// per iteration. Nothing is shared, so this is the most two cores give this step on this host
+// now, to read BM_StepThreads/2 against:
 //   pair_ceiling = 2 x (1-thread wall per step of BM_StepThreads/1 just before) / (wall per
 //                  batch / batch): 2 on two free, equal cores; 1 + s when one runs at s x the other
 //                  (each run's batch waits for the slower one).
