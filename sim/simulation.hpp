@@ -35,6 +35,7 @@
 #include "kernels/neighbor_grid.hpp"
 #include "kernels/openmp.hpp"
 #include "kernels/stealing_runs.hpp"
+#include "kernels/team_barrier.hpp"
 #include "particles.hpp"
 
 namespace vdem {
@@ -159,7 +160,9 @@ class Simulation {
   //
   // Synchronisation: a barrier after the list check; a single block only when the lists are
   // rebuilt (or the team changed); a barrier after the pairs; a barrier after the gather, with
-  // the sums and checks of finish_contacts done meanwhile by one thread.
+  // the sums and checks of finish_contacts done meanwhile by one thread. The three barriers are
+  // a TeamBarrier (kernels/team_barrier.hpp), not `omp barrier`: the 2-thread step's wall went
+  // down ~3 % (medians of 6 and 10 alternating runs, docs/performance.md).
   [[nodiscard]] bool compute_forces_shared(double t) {
     const auto me = std::size_t(omp_get_thread_num());
     const auto threads = std::size_t(omp_get_num_threads());
@@ -187,7 +190,7 @@ class Simulation {
         non_finite_ = side_non_finite_ = false;
       }
     }
-#pragma omp barrier
+    barrier_.arrive_and_wait(threads);
     // Every thread reads the same flags: they are cleared only after the next barrier.
     if (rebuild_next_ || moved_ || runs_threads_ != threads) {
 #pragma omp single
@@ -198,7 +201,7 @@ class Simulation {
 #pragma omp single nowait
     keep_error(shared_error_, [&] { finish_contacts(threads); });
     gather_contacts();
-#pragma omp barrier
+    barrier_.arrive_and_wait(threads);
     if (non_finite_ || side_non_finite_) {
 #pragma omp single
       if (!shared_error_) keep_error(shared_error_, [&] { report_non_finite(); });
@@ -601,7 +604,7 @@ class Simulation {
     for (std::size_t ch; (ch = pair_runs_.next(me)) != StealingRuns::none;)
       summary[ch] = evaluate_pairs<PairModel>(coeff, dt, view, radii, pp, h, next, load, ch * chunk,
                                               std::min(np, (ch + 1) * chunk));
-#pragma omp barrier
+    barrier_.arrive_and_wait(std::size_t(omp_get_num_threads()));
   }
 
   // Called by every thread of the region after evaluate_contacts: particle blocks (StealingRuns)
@@ -925,6 +928,7 @@ class Simulation {
   typename WallModel::Coefficients wall_coeff_, punch_coeff_;
   std::vector<PairBatchSummary> chunk_summary_;
   StealingRuns pair_runs_, gather_runs_;  // pair chunks and gather blocks, per evaluation
+  TeamBarrier barrier_;                   // the shared evaluation's barriers
   std::size_t runs_threads_ = 0;          // the team the runs were last set for
   std::vector<double> damp_removed_;
 
