@@ -20,8 +20,8 @@
 // BM_ComputeForces<Model> compute_forces only, same state every call (no rebuild, no commit)
 // BM_StepThreads/T        BM_Step with PaperModel on T threads (wall time); speedup = 1-thread
 //                         wall / T-thread wall of the runs just before it, in the same process
-// BM_StepSideBySide/2     two independent 1-thread runs at once, one per core: pair_ceiling, the
-//                         most two cores give this step on this host now (nothing shared)
+// BM_TwoCores             the 2-thread step against each core alone and against two independent
+//                         runs at once, interleaved: speed-ups, ceiling, efficiency
 // BM_HostCeiling/2        the speed-up two threads can have on this machine now: independent
 //                         multiply-add sweeps, 1 vs 2 threads, L1-resident (`ceiling`) and over
 //                         half the step's data per thread (`stream_ceiling`); `handoff_ns`, one
@@ -244,39 +244,73 @@ void BM_HostCeiling(benchmark::State& state) {
   state.counters["handoff_ns"] = 1e9 * handoff / (double(handoffs) * double(state.iterations()));
 }
 
-// Two independent one-thread runs of the same case side by side, one on each thread of a 2-thread
-// team (each step then runs in a nested one-thread region, vdem::run_region), `batch` steps each
-// per iteration. Nothing is shared, so this is the most two cores give this step on this host
-// now, to read BM_StepThreads/2 against:
-//   pair_ceiling = 2 x (1-thread wall per step of BM_StepThreads/1 just before) / (wall per
-//                  batch / batch): 2 on two free, equal cores; 1 + s when one runs at s x the other
-//                  (each run's batch waits for the slower one).
-void BM_StepSideBySide(benchmark::State& state) {
+// The 2-thread step against what this host's two cores give this step now, all measured
+// interleaved, batch by batch, so that the host's changes hit every figure alike. Each iteration
+// runs `batch` steps in each of four ways, in a 2-thread team:
+//   alone 0, alone 1  one run on thread 0 (1), the other thread idle: each core's own pace;
+//   side by side      two independent one-thread runs at once, one per thread (each step in a
+//                     nested one-thread region, vdem::run_region): nothing shared, each run
+//                     timing its own steps;
+//   threaded          one run on both threads (the shared one-region step), 2 x batch steps.
+// Every run advances 2 x batch steps per iteration, so all stay at about the same state.
+// Counters, as ns per particle-step or ratios of wall times per step:
+//   fast_ns, slow_ns    the faster and the slower core alone (fast_ns is BM_Step on that core);
+//   threaded_ns         the 2-thread step;
+//   speedup_vs_fast     fast_ns / threaded_ns: the speed-up a user sees against one thread on the
+//                       better core; speedup_vs_slow the same against the other;
+//   ceiling_vs_fast     fast core's time x (1/ta + 1/tb), ta and tb the two runs' times side by
+//                       side: the speed-up two independent runs give, the most to expect of
+//                       threads (2 on two free, equal cores; 1 + s when one core runs at s times
+//                       the other's pace; less when running both slows each);
+//   efficiency          speedup_vs_fast / ceiling_vs_fast: the threaded step's throughput over
+//                       that of two independent runs (1: threads lose nothing to sharing).
+void BM_TwoCores(benchmark::State& state) {
   constexpr std::size_t batch = 50;
   omp_set_num_threads(1);
-  std::unique_ptr<PunchSim<vdem::PaperModel>> sims[2] = {
-      punch_simulation<vdem::PaperModel>("km-50.toml"),
-      punch_simulation<vdem::PaperModel>("km-50.toml")};
-  std::size_t steps = 0;
-  const auto start = Clock::now();
+  std::unique_ptr<PunchSim<vdem::PaperModel>> runs[3];
+  for (auto& r : runs) r = punch_simulation<vdem::PaperModel>("km-50.toml");
+  std::size_t done[3] = {0, 0, 0};  // steps of each run so far
+  auto advance = [&](int k, std::size_t n) {
+    auto& sim = *runs[k];
+    const double dt = sim.config().dt;
+    vdem::VelocityVerlet stepper;
+    for (std::size_t i = 0; i < n; ++i, ++done[k]) stepper.step(sim, double(done[k]) * dt, dt);
+  };
+  double alone[2] = {0, 0}, side[2] = {0, 0}, threaded = 0;  // [s] summed over the iterations
   for (auto _ : state) {
 #pragma omp parallel num_threads(2)
     {
-      auto& sim = *sims[omp_get_thread_num() % 2];
-      const double dt = sim.config().dt;
-      vdem::VelocityVerlet stepper;
-      for (std::size_t k = 0; k < batch; ++k) stepper.step(sim, double(steps + k) * dt, dt);
+      const int me = omp_get_thread_num() % 2;
+      for (int who = 0; who < 2; ++who) {
+        if (me == who) {
+          const auto start = Clock::now();
+          advance(who, batch);
+          alone[who] += std::chrono::duration<double>(Clock::now() - start).count();
+        }
+#pragma omp barrier
+      }
+      const auto start = Clock::now();
+      advance(me, batch);
+      side[me] += std::chrono::duration<double>(Clock::now() - start).count();
     }
-    steps += batch;
+    omp_set_num_threads(2);
+    const auto start = Clock::now();
+    advance(2, 2 * batch);
+    threaded += std::chrono::duration<double>(Clock::now() - start).count();
+    omp_set_num_threads(1);
   }
-  const double wall = std::chrono::duration<double>(Clock::now() - start).count();
-  report(state, *sims[0], wall, steps);
-  state.counters["per_particle_step"] = benchmark::Counter(  // per step of one run, not per batch
-      double(sims[0]->particles().size() * batch),
-      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
-  const double per_step = steps ? wall / double(steps) : 0;
-  if (g_one_thread_wall > 0 && per_step > 0)
-    state.counters["pair_ceiling"] = 2 * g_one_thread_wall / per_step;
+  const double steps = double(state.iterations() * batch);  // per way, threaded counted per batch
+  if (steps == 0) return;
+  const double per_pps = 1e9 / (steps * double(runs[0]->particles().size()));
+  const double a0 = alone[0], a1 = alone[1], ta = side[0], tb = side[1], t2 = threaded / 2;
+  const double fast = std::min(a0, a1), slow = std::max(a0, a1);
+  state.counters["fast_ns"] = fast * per_pps;
+  state.counters["slow_ns"] = slow * per_pps;
+  state.counters["threaded_ns"] = t2 * per_pps;
+  state.counters["speedup_vs_fast"] = fast / t2;
+  state.counters["speedup_vs_slow"] = slow / t2;
+  state.counters["ceiling_vs_fast"] = fast * (1 / ta + 1 / tb);
+  state.counters["efficiency"] = 1 / (t2 * (1 / ta + 1 / tb));
 }
 
 using LatticeSim = vdem::Simulation<vdem::PaperModel, vdem::NoRollingModel>;
@@ -344,10 +378,10 @@ void register_all() {
       ->MeasureProcessCPUTime()
       ->Unit(benchmark::kMillisecond)
       ->MinTime(1.0);
-  benchmark::RegisterBenchmark("BM_StepSideBySide/2", BM_StepSideBySide)
+  benchmark::RegisterBenchmark("BM_TwoCores", BM_TwoCores)
       ->UseRealTime()
       ->Unit(benchmark::kMillisecond)
-      ->MinTime(1.0);
+      ->MinTime(2.0);
   benchmark::RegisterBenchmark("BM_HostCeiling/2", BM_HostCeiling)
       ->UseRealTime()
       ->Unit(benchmark::kMillisecond)
