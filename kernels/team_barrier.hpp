@@ -32,9 +32,8 @@ class TeamBarrier {
     if (threads <= 1) return;
     const unsigned g = generation_.load(std::memory_order_relaxed);
     if (arrived_.fetch_add(1, std::memory_order_acq_rel) + 1 == threads) {
-      arrived_.store(0,
-                     std::memory_order_relaxed);  // before the opening: the next round's arrivals
-                                                  // see it once they have seen the opening
+      // Reset before the opening: the next round's arrivals see it once they have seen that.
+      arrived_.store(0, std::memory_order_relaxed);
       generation_.store(g + 1, std::memory_order_seq_cst);
       if (sleepers_.load(std::memory_order_seq_cst) > 0) generation_.notify_all();
       return;
