@@ -254,7 +254,8 @@ void BM_HostCeiling(benchmark::State& state) {
 //   threaded          one run on both threads (the shared one-region step), 2 x batch steps.
 // Every run advances 2 x batch steps per iteration, so all stay at about the same state.
 // Counters, as ns per particle-step or ratios of wall times per step:
-//   fast_ns, slow_ns    the faster and the slower core alone (fast_ns is BM_Step on that core);
+//   fast_ns, slow_ns    the faster and the slower core alone (BM_Step's step, while the other
+//                       thread waits at a barrier);
 //   threaded_ns         the 2-thread step;
 //   speedup_vs_fast     fast_ns / threaded_ns: the speed-up a user sees against one thread on the
 //                       better core; speedup_vs_slow the same against the other;
@@ -299,7 +300,7 @@ void BM_TwoCores(benchmark::State& state) {
     threaded += std::chrono::duration<double>(Clock::now() - start).count();
     omp_set_num_threads(1);
   }
-  const double steps = double(state.iterations() * batch);  // per way, threaded counted per batch
+  const double steps = double(state.iterations() * batch);  // each way's timed batches
   if (steps == 0) return;
   const double per_pps = 1e9 / (steps * double(runs[0]->particles().size()));
   const double a0 = alone[0], a1 = alone[1], ta = side[0], tb = side[1], t2 = threaded / 2;

@@ -81,6 +81,9 @@ struct Outcome {
   EnergyLedger ledger;
   StepStats stats;
 };
+Outcome outcome_of(const Sim& sim) {
+  return {sim.particles(), sim.punch_load(), sim.ledger(), sim.stats()};
+}
 
 // `plain`: each step as the four calls the one-region step stands for, each its own region.
 Outcome run(int threads, double damping, int steps, bool plain = false) {
@@ -100,7 +103,7 @@ Outcome run(int threads, double damping, int steps, bool plain = false) {
     }
   }
   omp_set_num_threads(1);
-  return {sim.particles(), sim.punch_load(), sim.ledger(), sim.stats()};
+  return outcome_of(sim);
 }
 
 void expect_bitwise_equal(const Outcome& a, const Outcome& b) {
@@ -167,8 +170,7 @@ TEST(Threads, CopyOfASteppedSimulationStepsOnAsTheOriginal) {
   original.reset();
   for (int s = steps / 2; s < steps; ++s) vv.step(copy, s * dt, dt);
   omp_set_num_threads(1);
-  expect_bitwise_equal(straight,
-                       {copy.particles(), copy.punch_load(), copy.ledger(), copy.stats()});
+  expect_bitwise_equal(straight, outcome_of(copy));
 }
 
 // A code that embeds vdem may step several simulations side by side, one per thread of its own
@@ -193,7 +195,7 @@ TEST(Threads, SimulationsSideBySideInACallersRegionEachRunAsAlone) {
     omp_set_num_threads(1);
     for (const Sim& sim : sims) {
       SCOPED_TRACE("inner threads " + std::to_string(inner));
-      expect_bitwise_equal(alone, {sim.particles(), sim.punch_load(), sim.ledger(), sim.stats()});
+      expect_bitwise_equal(alone, outcome_of(sim));
     }
   }
 }
