@@ -29,7 +29,10 @@
 // BM_StepPerN/N           cost per particle-step for N disks on a jittered hexagonal lattice
 //                         (nearly monodisperse, R = a/2 (1 + U[-0.01, 0.01]), ~3 contacts per
 //                         disk, overlaps <= 2 % of R), no gravity, no walls, no punch, small
-//                         random velocities (|v| <= 0.01 in/s); PaperModel, 1 thread.
+//                         random velocities (|v| <= 0.01 in/s); PaperModel, 1 thread. Each N
+//                         times the first 200 steps from the lattice (repeated from a copy of
+//                         it for small N); contacts_per_disk = touching pairs per disk, mean
+//                         over the timed steps.
 #include <benchmark/benchmark.h>
 #include <omp.h>
 
@@ -347,12 +350,36 @@ std::unique_ptr<LatticeSim> lattice_simulation(std::size_t n) {
   return sim;
 }
 
+// Every N times the same physical steps: the first `run_steps` steps from the lattice, repeated
+// from a copy of it (untimed) when a small N runs more iterations. Run on, a lattice relaxes: its
+// overlaps push the disks apart, and after 2,000 steps the 1e3 lattice kept 0.94 contacts per
+// disk against 2.7 for the larger ones after 200, so its cost per particle-step was not that of
+// the same system.
 void BM_StepPerN(benchmark::State& state) {
+  constexpr std::size_t run_steps = 200;
   omp_set_num_threads(1);
-  auto sim = lattice_simulation(std::size_t(state.range(0)));
-  std::size_t steps = 0;
-  const double wall = timed_steps(state, *sim, steps);
-  report(state, *sim, wall, steps);
+  const auto lattice = lattice_simulation(std::size_t(state.range(0)));
+  LatticeSim sim = *lattice;
+  vdem::VelocityVerlet stepper;
+  const double dt = sim.config().dt;
+  std::size_t steps = 0, in_run = 0;
+  double wall = 0, contacts = 0;  // contacts summed over the steps
+  for (auto _ : state) {
+    if (in_run == run_steps) {
+      state.PauseTiming();
+      sim = *lattice;
+      in_run = 0;
+      state.ResumeTiming();
+    }
+    const auto start = Clock::now();
+    stepper.step(sim, double(in_run) * dt, dt);
+    wall += std::chrono::duration<double>(Clock::now() - start).count();
+    contacts += double(sim.stats().contacts);
+    ++in_run, ++steps;
+  }
+  report(state, sim, wall, steps);
+  state.counters["contacts_per_disk"] =
+      steps ? contacts / double(steps) / double(sim.particles().size()) : 0.0;
 }
 
 void register_all() {
