@@ -26,6 +26,8 @@
 //                         multiply-add sweeps, 1 vs 2 threads, L1-resident (`ceiling`) and over
 //                         half the step's data per thread (`stream_ceiling`); `handoff_ns`, one
 //                         cache line moved between the cores
+// BM_StepScaling          BM_StepPerN's four sizes stepped in turns in one run (the host's
+//                         changes hit all alike): ns_N per size and max_over_min
 // BM_StepPerN/N           cost per particle-step for N disks on a jittered hexagonal lattice
 //                         (nearly monodisperse, R = a/2 (1 + U[-0.01, 0.01]), ~3 contacts per
 //                         disk, overlaps <= 2 % of R), no gravity, no walls, no punch, small
@@ -382,6 +384,54 @@ void BM_StepPerN(benchmark::State& state) {
       steps ? contacts / double(steps) / double(sim.particles().size()) : 0.0;
 }
 
+// The four lattices of BM_StepPerN stepped in turns in one run, each turn about the same wall
+// time for each (1e6 / N steps of N disks), so that the host's changes of pace, which move a
+// single size's figure by a third from one minute to the next, hit every size alike. Each size
+// times the same first 200 steps from its lattice as BM_StepPerN does (repeated from an untimed
+// copy). Counters: ns_N = wall ns per particle-step at N disks; max_over_min = the largest over the
+// smallest (the "flat within 2x").
+void BM_StepScaling(benchmark::State& state) {
+  constexpr std::size_t run_steps = 200;
+  omp_set_num_threads(1);
+  struct Size {
+    std::size_t n;
+    std::unique_ptr<LatticeSim> lattice, sim;
+    std::size_t in_run = 0, steps = 0;
+    double wall = 0;
+  };
+  std::vector<Size> sizes;
+  for (const std::size_t n : {1000, 10000, 100000, 1000000}) {
+    Size z{n, lattice_simulation(n), nullptr};
+    z.sim = std::make_unique<LatticeSim>(*z.lattice);
+    sizes.push_back(std::move(z));
+  }
+  vdem::VelocityVerlet stepper;
+  for (auto _ : state) {
+    for (Size& z : sizes) {
+      const double dt = z.sim->config().dt;
+      for (std::size_t k = 0; k < std::max<std::size_t>(1, 1'000'000 / z.n); ++k) {
+        if (z.in_run == run_steps) {
+          *z.sim = *z.lattice;
+          z.in_run = 0;
+        }
+        const auto start = Clock::now();
+        stepper.step(*z.sim, double(z.in_run) * dt, dt);
+        z.wall += std::chrono::duration<double>(Clock::now() - start).count();
+        ++z.in_run, ++z.steps;
+      }
+    }
+  }
+  double lo = 0, hi = 0;
+  for (const Size& z : sizes) {
+    if (z.steps == 0) return;
+    const double ns = 1e9 * z.wall / (double(z.steps) * double(z.n));
+    state.counters["ns_" + std::to_string(z.n)] = ns;
+    lo = lo > 0 ? std::min(lo, ns) : ns;
+    hi = std::max(hi, ns);
+  }
+  state.counters["max_over_min"] = hi / lo;
+}
+
 void register_all() {
   using vdem::NoRollingModel;
   using vdem::PaperModel;
@@ -422,6 +472,10 @@ void register_all() {
         ->Arg(n)
         ->Unit(benchmark::kMillisecond)
         ->Iterations(std::max<std::int64_t>(200, 2'000'000 / n));
+  // 60 turns: 60 steps of 1e6 disks (~2.5 s), 60,000 of 1e3 (300 runs of 200).
+  benchmark::RegisterBenchmark("BM_StepScaling", BM_StepScaling)
+      ->Unit(benchmark::kMillisecond)
+      ->Iterations(60);
 }
 
 }  // namespace
