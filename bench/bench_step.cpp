@@ -389,7 +389,8 @@ void BM_StepPerN(benchmark::State& state) {
 // single size's figure by a third from one minute to the next, hit every size alike. Each size
 // times the same first 200 steps from its lattice as BM_StepPerN does (repeated from an untimed
 // copy). Counters: ns_N = wall ns per particle-step at N disks; max_over_min = the largest over the
-// smallest (the "flat within 2x").
+// smallest (the "flat within 2x"); sweep_GBps = the memory bandwidth of a plain sweep
+// timed in every turn too (the large sizes' cost follows it: they stream from memory).
 void BM_StepScaling(benchmark::State& state) {
   constexpr std::size_t run_steps = 200;
   omp_set_num_threads(1);
@@ -405,8 +406,17 @@ void BM_StepScaling(benchmark::State& state) {
     z.sim = std::make_unique<LatticeSim>(*z.lattice);
     sizes.push_back(std::move(z));
   }
+  // A memory sweep in each turn: a = b + c / 2 over three arrays of 16 MB (far beyond the
+  // caches), the bandwidth the host gave one core during the run.
+  std::vector<double> sa(1 << 21, 1.0), sb(1 << 21, 2.0), sc(1 << 21, 3.0);
+  double sweep_s = 0;
   vdem::VelocityVerlet stepper;
   for (auto _ : state) {
+    const auto start = Clock::now();
+    for (std::size_t i = 0; i < sa.size(); ++i) sa[i] = sb[i] + 0.5 * sc[i];
+    benchmark::DoNotOptimize(sa.data());
+    benchmark::ClobberMemory();
+    sweep_s += std::chrono::duration<double>(Clock::now() - start).count();
     for (Size& z : sizes) {
       const double dt = z.sim->config().dt;
       for (std::size_t k = 0; k < std::max<std::size_t>(1, 1'000'000 / z.n); ++k) {
@@ -430,6 +440,9 @@ void BM_StepScaling(benchmark::State& state) {
     hi = std::max(hi, ns);
   }
   state.counters["max_over_min"] = hi / lo;
+  // Bytes read and written (no write-allocate counted) per second.
+  state.counters["sweep_GBps"] =
+      3.0 * 8 * double(sa.size()) * double(state.iterations()) / sweep_s / 1e9;
 }
 
 void register_all() {
