@@ -26,15 +26,15 @@
 //                         multiply-add sweeps, 1 vs 2 threads, L1-resident (`ceiling`) and over
 //                         half the step's data per thread (`stream_ceiling`); `handoff_ns`, one
 //                         cache line moved between the cores
-// BM_StepScaling          BM_StepPerN's four sizes stepped in turns in one run (the host's
-//                         changes hit all alike): ns_N per size and max_over_min
 // BM_StepPerN/N           cost per particle-step for N disks on a jittered hexagonal lattice
-//                         (nearly monodisperse, R = a/2 (1 + U[-0.01, 0.01]), ~3 contacts per
-//                         disk, overlaps <= 2 % of R), no gravity, no walls, no punch, small
-//                         random velocities (|v| <= 0.01 in/s); PaperModel, 1 thread. Each N
+//                         (nearly monodisperse, R = a/2 (1.005 + U[-0.01, 0.01]), 2.56-2.75
+//                         contacts per disk, overlaps <= 3 % of R), no gravity, walls or punch,
+//                         small random velocities (|v| <= 0.01 in/s); PaperModel, 1 thread. Each N
 //                         times the first 200 steps from the lattice (repeated from a copy of
 //                         it for small N); contacts_per_disk = touching pairs per disk, mean
 //                         over the timed steps.
+// BM_StepScaling          those four sizes stepped in turns in one run (the host's changes hit
+//                         all alike): ns_N per size, max_over_min, sweep_GBps
 #include <benchmark/benchmark.h>
 #include <omp.h>
 
@@ -352,62 +352,67 @@ std::unique_ptr<LatticeSim> lattice_simulation(std::size_t n) {
   return sim;
 }
 
-// Every N times the same physical steps: the first `run_steps` steps from the lattice, repeated
-// from a copy of it (untimed) when a small N runs more iterations. Run on, a lattice relaxes: its
-// overlaps push the disks apart, and after 2,000 steps the 1e3 lattice kept 0.94 contacts per
-// disk against 2.7 for the larger ones after 200, so its cost per particle-step was not that of
-// the same system.
-void BM_StepPerN(benchmark::State& state) {
-  constexpr std::size_t run_steps = 200;
-  omp_set_num_threads(1);
-  const auto lattice = lattice_simulation(std::size_t(state.range(0)));
-  LatticeSim sim = *lattice;
-  vdem::VelocityVerlet stepper;
-  const double dt = sim.config().dt;
-  std::size_t steps = 0, in_run = 0;
-  double wall = 0, contacts = 0;  // contacts summed over the steps
-  for (auto _ : state) {
-    if (in_run == run_steps) {
-      state.PauseTiming();
-      sim = *lattice;
-      in_run = 0;
-      state.ResumeTiming();
-    }
+// One lattice of BM_StepPerN and BM_StepScaling, stepped through the same physical steps again
+// and again: its first `run_steps` steps, each repeat from a copy of the lattice. Run on, a
+// lattice relaxes: its overlaps push the disks apart, and after 2,000 steps the 1e3 lattice kept
+// 0.94 contacts per disk against 2.7 for the larger ones after 200, so its cost per
+// particle-step was not that of the same system.
+struct LatticeRuns {
+  static constexpr std::size_t run_steps = 200;
+  std::size_t n;
+  std::unique_ptr<LatticeSim> lattice, sim;
+  std::size_t in_run = 0, steps = 0;
+  double wall = 0, contacts = 0;  // [s] of the timed steps; touching pairs summed over them
+  explicit LatticeRuns(std::size_t disks)
+      : n(disks), lattice(lattice_simulation(disks)), sim(std::make_unique<LatticeSim>(*lattice)) {}
+  [[nodiscard]] bool run_done() const noexcept { return in_run == run_steps; }
+  void restart() {  // untimed
+    *sim = *lattice;
+    in_run = 0;
+  }
+  void timed_step(vdem::VelocityVerlet& stepper) {
+    const double dt = sim->config().dt;
     const auto start = Clock::now();
-    stepper.step(sim, double(in_run) * dt, dt);
+    stepper.step(*sim, double(in_run) * dt, dt);
     wall += std::chrono::duration<double>(Clock::now() - start).count();
-    contacts += double(sim.stats().contacts);
+    contacts += double(sim->stats().contacts);
     ++in_run, ++steps;
   }
-  report(state, sim, wall, steps);
-  state.counters["contacts_per_disk"] =
-      steps ? contacts / double(steps) / double(sim.particles().size()) : 0.0;
+  [[nodiscard]] double ns_per_particle_step() const noexcept {
+    return steps ? 1e9 * wall / (double(steps) * double(n)) : 0.0;
+  }
+};
+
+void BM_StepPerN(benchmark::State& state) {
+  omp_set_num_threads(1);
+  LatticeRuns r(std::size_t(state.range(0)));
+  vdem::VelocityVerlet stepper;
+  for (auto _ : state) {
+    if (r.run_done()) {
+      state.PauseTiming();
+      r.restart();
+      state.ResumeTiming();
+    }
+    r.timed_step(stepper);
+  }
+  report(state, *r.sim, r.wall, r.steps);
+  state.counters["contacts_per_disk"] = r.steps ? r.contacts / double(r.steps) / double(r.n) : 0.0;
 }
 
 // The four lattices of BM_StepPerN stepped in turns in one run, each turn about the same wall
 // time for each (1e6 / N steps of N disks), so that the host's changes of pace, which move a
 // single size's figure by a third from one minute to the next, hit every size alike. Each size
-// times the same first 200 steps from its lattice as BM_StepPerN does (repeated from an untimed
-// copy). Counters: ns_N = wall ns per particle-step at N disks; max_over_min = the largest over the
-// smallest (the "flat within 2x"); sweep_GBps = the memory bandwidth of a plain sweep
-// timed in every turn too (the large sizes' cost follows it: they stream from memory).
+// times the same steps as in BM_StepPerN. Counters: ns_N = wall ns per particle-step at N disks;
+// max_over_min = the largest over the smallest (the "flat within 2x"); sweep_GBps = the
+// memory bandwidth of a plain sweep timed in every turn too (the large sizes stream from memory,
+// and their cost follows what the host gives).
 void BM_StepScaling(benchmark::State& state) {
-  constexpr std::size_t run_steps = 200;
   omp_set_num_threads(1);
-  struct Size {
-    std::size_t n;
-    std::unique_ptr<LatticeSim> lattice, sim;
-    std::size_t in_run = 0, steps = 0;
-    double wall = 0;
-  };
-  std::vector<Size> sizes;
-  for (const std::size_t n : {1000, 10000, 100000, 1000000}) {
-    Size z{n, lattice_simulation(n), nullptr};
-    z.sim = std::make_unique<LatticeSim>(*z.lattice);
-    sizes.push_back(std::move(z));
-  }
+  std::vector<std::unique_ptr<LatticeRuns>> sizes;
+  for (const std::size_t n : {1000, 10000, 100000, 1000000})
+    sizes.push_back(std::make_unique<LatticeRuns>(n));
   // A memory sweep in each turn: a = b + c / 2 over three arrays of 16 MB (far beyond the
-  // caches), the bandwidth the host gave one core during the run.
+  // caches).
   std::vector<double> sa(1 << 21, 1.0), sb(1 << 21, 2.0), sc(1 << 21, 3.0);
   double sweep_s = 0;
   vdem::VelocityVerlet stepper;
@@ -417,25 +422,17 @@ void BM_StepScaling(benchmark::State& state) {
     benchmark::DoNotOptimize(sa.data());
     benchmark::ClobberMemory();
     sweep_s += std::chrono::duration<double>(Clock::now() - start).count();
-    for (Size& z : sizes) {
-      const double dt = z.sim->config().dt;
-      for (std::size_t k = 0; k < std::max<std::size_t>(1, 1'000'000 / z.n); ++k) {
-        if (z.in_run == run_steps) {
-          *z.sim = *z.lattice;
-          z.in_run = 0;
-        }
-        const auto start = Clock::now();
-        stepper.step(*z.sim, double(z.in_run) * dt, dt);
-        z.wall += std::chrono::duration<double>(Clock::now() - start).count();
-        ++z.in_run, ++z.steps;
+    for (auto& r : sizes)
+      for (std::size_t k = 0; k < std::max<std::size_t>(1, 1'000'000 / r->n); ++k) {
+        if (r->run_done()) r->restart();
+        r->timed_step(stepper);
       }
-    }
   }
   double lo = 0, hi = 0;
-  for (const Size& z : sizes) {
-    if (z.steps == 0) return;
-    const double ns = 1e9 * z.wall / (double(z.steps) * double(z.n));
-    state.counters["ns_" + std::to_string(z.n)] = ns;
+  for (const auto& r : sizes) {
+    const double ns = r->ns_per_particle_step();
+    if (ns == 0) return;
+    state.counters["ns_" + std::to_string(r->n)] = ns;
     lo = lo > 0 ? std::min(lo, ns) : ns;
     hi = std::max(hi, ns);
   }
@@ -477,9 +474,8 @@ void register_all() {
       ->UseRealTime()
       ->Unit(benchmark::kMillisecond)
       ->MinTime(0.5);
-  // At least 2e6 particle-steps per size (200 steps from 1e4 up, 2,000 at 1e3): 200 steps of
-  // 1,000 disks were ~5 ms, and one such run read anything from 21 to 50 ns. Not more: the free
-  // lattice spreads, and its edge disks leave the domain after ~6,900 steps at 1e3.
+  // At least 2e6 particle-steps per size (200 steps from 1e4 up, 10 runs of 200 at 1e3): 200
+  // steps of 1,000 disks were ~5 ms, and one such run read anything from 21 to 50 ns.
   for (const std::int64_t n : {1000, 10000, 100000, 1000000})
     benchmark::RegisterBenchmark("BM_StepPerN", BM_StepPerN)
         ->Arg(n)
