@@ -198,8 +198,9 @@ class Simulation {
       if (shared_error_) return false;
     }
     evaluate_contacts(t);  // ends with a barrier: every load is in
-#pragma omp single nowait
-    keep_error(shared_error_, [&] { finish_contacts(threads); });
+    if (me + 1 ==
+        threads)  // the thread of the last particles: most side candidates it sums are its own
+      keep_error(shared_error_, [&] { finish_contacts(threads); });
     gather_contacts();
     barrier_.arrive_and_wait(threads);
     if (non_finite_ || side_non_finite_) {
@@ -599,7 +600,9 @@ class Simulation {
     const auto me = std::size_t(omp_get_thread_num());
     {
       const auto [first, last] = my_particles();
-      side_contacts(t, side_ranges(first, last));
+      const SideRanges r = side_ranges(first, last);
+      side_contacts(t, r);
+      if (me == 0) side_head_ = sum_side_head(r);
     }
     for (std::size_t ch; (ch = pair_runs_.next(me)) != StealingRuns::none;)
       summary[ch] = evaluate_pairs<PairModel>(coeff, dt, view, radii, pp, h, next, load, ch * chunk,
@@ -700,21 +703,48 @@ class Simulation {
     return finite;
   }
 
+  // The side sums over the first thread's candidates (its SideRanges r start at candidate 0), as
+  // far as the serial order of sum_sides allows: the walls' dissipation and reaction, the punch
+  // force. Thread 0 takes them while its candidates' data are in its cache; sum_sides goes on from
+  // them, on the thread of the last particles, over its own. On the 2-core VM the sums of one
+  // thread over all candidates moved them between the cores at every step (thread 0's side
+  // contacts took 8.96 us against 4.69 for all of them on one thread, docs/performance.md).
+  struct SideHead {
+    std::size_t walls = 0, punch = 0;  // candidates summed: [0, walls) and [0, punch)
+    Dissipation wall_dissipated;
+    Vec2 wall_force = Vec2::Zero(), on_particles = Vec2::Zero();
+  };
+  [[nodiscard]] SideHead sum_side_head(const SideRanges& r) const noexcept {
+    SideHead h;
+    h.walls = r.wall_end;
+    h.punch = r.punch_end;
+    for (std::size_t c = 0; c < h.walls; ++c) {
+      h.wall_dissipated += wall_dissipated_[c];
+      h.wall_force += Vec2{wall_load_[c].fx, wall_load_[c].fy};
+    }
+    for (std::size_t c = 0; c < h.punch; ++c)
+      h.on_particles += Vec2{punch_load_[c].fx, punch_load_[c].fy};
+    return h;
+  }
+
   // The side contacts' sums (one thread), in candidate order: wall reaction, punch force, the
-  // punch's work, their dissipation (added before the pairs', as when one thread ran them).
+  // punch's work, their dissipation (added before the pairs', as when one thread ran them); from
+  // side_head_, each sum the same chain of additions as over every candidate.
   void sum_sides() noexcept {
-    wall_force_ = Vec2::Zero();
-    for (std::size_t c = 0; c < wall_cand_.size(); ++c) {
+    const SideHead& h = side_head_;
+    pending_.dissipated = h.wall_dissipated;
+    wall_force_ = h.wall_force;
+    for (std::size_t c = h.walls; c < wall_cand_.size(); ++c) {
       pending_.dissipated += wall_dissipated_[c];
       wall_force_ += Vec2{wall_load_[c].fx, wall_load_[c].fy};
     }
     punch_force_ = Vec2::Zero();
     if (!punch_) return;
-    Vec2 on_particles = Vec2::Zero();
-    for (std::size_t c = 0; c < punch_cand_.size(); ++c) {
+    Vec2 on_particles = h.on_particles;
+    for (std::size_t c = 0; c < punch_cand_.size(); ++c)
       pending_.dissipated += punch_dissipated_[c];
+    for (std::size_t c = h.punch; c < punch_cand_.size(); ++c)
       on_particles += Vec2{punch_load_[c].fx, punch_load_[c].fy};
-    }
     punch_force_ = -on_particles;
     pending_.work_punch = on_particles.dot(punch_->velocity) * c_.dt;
   }
@@ -929,6 +959,7 @@ class Simulation {
   std::vector<PairBatchSummary> chunk_summary_;
   StealingRuns pair_runs_, gather_runs_;  // pair chunks and gather blocks, per evaluation
   TeamBarrier barrier_;                   // the shared evaluation's barriers
+  SideHead side_head_;                    // thread 0's side sums, for sum_sides
   std::size_t runs_threads_ = 0;          // the team the runs were last set for
   std::vector<double> damp_removed_;
 
