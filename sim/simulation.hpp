@@ -198,9 +198,8 @@ class Simulation {
       if (shared_error_) return false;
     }
     evaluate_contacts(t);  // ends with a barrier: every load is in
-    if (me + 1 ==
-        threads)  // the thread of the last particles: most side candidates it sums are its own
-      keep_error(shared_error_, [&] { finish_contacts(threads); });
+    // The thread of the last particles: most of the side candidates sum_sides reads are its own.
+    if (me + 1 == threads) keep_error(shared_error_, [&] { finish_contacts(threads); });
     gather_contacts();
     barrier_.arrive_and_wait(threads);
     if (non_finite_ || side_non_finite_) {
