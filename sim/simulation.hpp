@@ -715,35 +715,37 @@ class Simulation {
   };
   [[nodiscard]] SideHead sum_side_head(const SideRanges& r) const noexcept {
     SideHead h;
-    h.walls = r.wall_end;
-    h.punch = r.punch_end;
-    for (std::size_t c = 0; c < h.walls; ++c) {
-      h.wall_dissipated += wall_dissipated_[c];
-      h.wall_force += Vec2{wall_load_[c].fx, wall_load_[c].fy};
-    }
-    for (std::size_t c = 0; c < h.punch; ++c)
-      h.on_particles += Vec2{punch_load_[c].fx, punch_load_[c].fy};
+    add_walls(h, r.wall_end);
+    add_punch_force(h, r.punch_end);
     return h;
+  }
+  // h's wall sums carried on over the wall candidates [h.walls, end), in order.
+  void add_walls(SideHead& h, std::size_t end) const noexcept {
+    for (; h.walls < end; ++h.walls) {
+      h.wall_dissipated += wall_dissipated_[h.walls];
+      h.wall_force += Vec2{wall_load_[h.walls].fx, wall_load_[h.walls].fy};
+    }
+  }
+  // h's punch force carried on over the punch candidates [h.punch, end), in order.
+  void add_punch_force(SideHead& h, std::size_t end) const noexcept {
+    for (; h.punch < end; ++h.punch)
+      h.on_particles += Vec2{punch_load_[h.punch].fx, punch_load_[h.punch].fy};
   }
 
   // The side contacts' sums (one thread), in candidate order: wall reaction, punch force, the
   // punch's work, their dissipation (added before the pairs', as when one thread ran them); from
   // side_head_, each sum the same chain of additions as over every candidate.
   void sum_sides() noexcept {
-    const SideHead& h = side_head_;
+    SideHead h = side_head_;
+    add_walls(h, wall_cand_.size());
     pending_.dissipated = h.wall_dissipated;
     wall_force_ = h.wall_force;
-    for (std::size_t c = h.walls; c < wall_cand_.size(); ++c) {
-      pending_.dissipated += wall_dissipated_[c];
-      wall_force_ += Vec2{wall_load_[c].fx, wall_load_[c].fy};
-    }
     punch_force_ = Vec2::Zero();
     if (!punch_) return;
-    Vec2 on_particles = h.on_particles;
     for (std::size_t c = 0; c < punch_cand_.size(); ++c)
       pending_.dissipated += punch_dissipated_[c];
-    for (std::size_t c = h.punch; c < punch_cand_.size(); ++c)
-      on_particles += Vec2{punch_load_[c].fx, punch_load_[c].fy};
+    add_punch_force(h, punch_cand_.size());
+    const Vec2 on_particles = h.on_particles;
     punch_force_ = -on_particles;
     pending_.work_punch = on_particles.dot(punch_->velocity) * c_.dt;
   }
