@@ -39,6 +39,7 @@ struct Child {
   double t = 0, indentation = 0, sps = 0, left = 0;
   std::size_t step = 0, total = 0;
   int status = -1;  // exit status once done
+  int threads = 1;
   bool skipped = false;
   std::string last_error;
 };
@@ -128,6 +129,11 @@ void display(const std::vector<Child>& cs, bool tty, double elapsed) {
 
 }  // namespace
 
+int study_case_threads(int cores, int jobs, std::size_t to_start) noexcept {
+  const int sharing = int(std::min<std::size_t>(std::size_t(std::max(1, jobs)), to_start));
+  return std::max(1, cores / std::max(1, sharing));
+}
+
 int run_study(const StudyOptions& o) {
   if (!fs::is_directory(o.scenes)) throw Error(o.scenes + ": the scenes folder does not exist");
   std::vector<std::string> files;
@@ -168,7 +174,9 @@ int run_study(const StudyOptions& o) {
   const int jobs = std::max(1, o.jobs > 0 ? o.jobs : cores);
   std::size_t pending = 0;
   for (const Child& c : cs) pending += !c.skipped;
-  const int threads = std::max(1, cores / std::max(1, std::min<int>(jobs, int(pending))));
+  // The last case starts while the one before it finishes: for that moment there is a thread
+  // more than cores (the team barriers then block, not spin).
+  const int threads = study_case_threads(cores, jobs, pending);
   const bool tty = isatty(STDERR_FILENO);
   std::fprintf(stderr, "study: %zu cases (%zu to run) in %s, %d at a time, %d thread(s) each\n",
                cs.size(), pending, folder.c_str(), jobs, threads);
@@ -181,8 +189,9 @@ int run_study(const StudyOptions& o) {
     while (running < jobs && next < cs.size()) {
       Child& c = cs[next++];
       if (c.skipped) continue;
+      c.threads = study_case_threads(cores, jobs, pending--);
       spawn(c, o, folder, packing_of.at(deposition_key(scenes[std::size_t(&c - cs.data())])),
-            threads);
+            c.threads);
       ++running;
     }
     if (running == 0) break;
@@ -231,6 +240,8 @@ int run_study(const StudyOptions& o) {
   {
     std::ofstream t(fs::path(folder) / "study_timing.txt");
     t << "wall_time_s " << wall << "\njobs " << jobs << "\nthreads_per_job " << threads << "\n";
+    for (const Child& c : cs)
+      if (!c.skipped) t << "threads " << c.name << " " << c.threads << "\n";
   }
   if (o.figures && failed == 0 && !stop_signal.load()) {
     const fs::path scripts = fs::path(VDEM_SOURCE_DIR) / "scripts";

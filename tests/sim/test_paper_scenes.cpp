@@ -8,6 +8,7 @@
 
 #include "sim/run.hpp"
 #include "sim/scene.hpp"
+#include "sim/study.hpp"
 
 namespace vdem {
 namespace {
@@ -52,6 +53,25 @@ TEST(PaperScenes, AllCasesShareOneDeposition) {
   std::set<std::string> keys;
   for (const auto& [name, s] : paper_cases()) keys.insert(deposition_key(s));
   EXPECT_EQ(keys.size(), 1u);
+}
+
+// The study's seven cases on the 2-core machine, two at a time: the first six run on one thread
+// each, the last alone on both (it ran on one while the other core idled: 85 -> 66 s for the
+// study, docs/performance.md, session 9). Then, for any pool: at least one thread a case, and the
+// cases that can run side by side never given more threads in all than cores (or one each).
+TEST(Study, LastCasesTakeTheIdleCores) {
+  std::vector<int> got;
+  for (std::size_t left = 7; left > 0; --left) got.push_back(study_case_threads(2, 2, left));
+  EXPECT_EQ(got, (std::vector<int>{1, 1, 1, 1, 1, 1, 2}));
+  // Never more threads in all than cores while the pool is full; never fewer than one.
+  for (int cores : {1, 2, 3, 8})
+    for (int jobs : {1, 2, 3, 8, 16})
+      for (std::size_t left = 1; left <= 20; ++left) {
+        const int t = study_case_threads(cores, jobs, left);
+        EXPECT_GE(t, 1);
+        const int beside = int(std::min<std::size_t>(std::size_t(jobs), left));
+        EXPECT_LE(t * beside, std::max(cores, beside)) << cores << " " << jobs << " " << left;
+      }
 }
 
 }  // namespace
