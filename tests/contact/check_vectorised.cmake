@@ -1,9 +1,9 @@
 # The pair kernel's law loop must vectorise where vdem is tuned for the machine (VDEM_NATIVE on
-# x86-64): on session 9's AVX2 machine GCC 12 had left it scalar, 4.7x slower, and no test saw it.
-# Disassembles BINARY and checks every function holding the law loop of a model (an out-of-line
-# detail::evaluate_pair_block, or an evaluate_pairs it was inlined into: the functions of either
-# name that take a square root): each must take them packed (vsqrtpd on ymm or zmm registers),
-# since the loop takes one per pair.
+# x86-64): on session 9's AVX2 machine GCC 12 had left it scalar (the step 2.2-3.5x slower), and
+# no test saw it. Disassembles BINARY and checks every function holding the law loop of a model
+# (an out-of-line detail::evaluate_pair_block, or an evaluate_pairs it was inlined into: the
+# functions of either name that take a square root): each must take them packed (sqrtpd or
+# vsqrtpd, any vector width; the scalar loop takes them with sqrtsd), one per pair.
 # Run as: cmake -DOBJDUMP=<objdump> -DBINARY=<test_pair_batch> -P check_vectorised.cmake
 execute_process(COMMAND ${OBJDUMP} -d --no-show-raw-insn -C ${BINARY}
                 OUTPUT_VARIABLE asm RESULT_VARIABLE rc)
@@ -19,7 +19,7 @@ foreach(f IN LISTS functions)
   if(head MATCHES "<vdem::PairBatchSummary vdem::evaluate_pairs<|<void vdem::detail::evaluate_pair_block<"
      AND f MATCHES "sqrt")
     math(EXPR found "${found} + 1")
-    if(NOT f MATCHES "vsqrtpd[ \t]+[^\n]*%[yz]mm")
+    if(NOT f MATCHES "sqrtpd[ \t]")
       string(STRIP "${head}" head)
       list(APPEND scalar "${head}")
     endif()
