@@ -10,6 +10,7 @@
 #include <random>
 #include <vector>
 
+#include "bench_context.hpp"
 #include "contact/model.hpp"
 #include "kernels/geometry.hpp"
 #include "kernels/moment_update.hpp"
@@ -169,4 +170,4 @@ BENCHMARK(BM_Model<FrictionlessModel>)->Arg(kSmall)->Arg(kLarge);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+VDEM_BENCHMARK_MAIN();

@@ -13,6 +13,7 @@
 #include <tuple>
 #include <vector>
 
+#include "bench_context.hpp"
 #include "integrators/gear.hpp"
 #include "integrators/leapfrog.hpp"
 #include "integrators/symplectic_euler.hpp"
@@ -110,6 +111,7 @@ int main(int argc, char** argv) {
 #ifdef VDEM_SOURCE_DIR
   register_all_steppers<vdem::bench::PunchAssemblyProblem>();
 #endif
+  vdem::bench::add_machine_context();
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();

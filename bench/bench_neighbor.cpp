@@ -12,6 +12,7 @@
 #include <random>
 #include <vector>
 
+#include "bench_context.hpp"
 #include "kernels/neighbor_grid.hpp"
 
 namespace {
@@ -206,4 +207,4 @@ BENCHMARK(BM_CarryHistory)->RangeMultiplier(10)->Range(1000, 1000000);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+VDEM_BENCHMARK_MAIN();

@@ -54,6 +54,7 @@
 #include <vector>
 
 #include "bench_cache.hpp"
+#include "bench_context.hpp"
 #include "contact/model.hpp"
 #include "integrators/velocity_verlet.hpp"
 #include "sim/build.hpp"
@@ -501,6 +502,7 @@ int main(int argc, char** argv) {
   if (g_packing.empty())
     if (const char* e = std::getenv("VDEM_PACKING"); e && *e) g_packing = e;
   int n = int(args.size());
+  vdem::bench::add_machine_context();
   benchmark::Initialize(&n, args.data());
   if (benchmark::ReportUnrecognizedArguments(n, args.data())) return 1;
   register_all();

@@ -209,13 +209,21 @@ vl="$(median "${vdem_loop[@]}")" vc="$(median "${vdem_cpu[@]}")"
 ll="$(median "${lmp_loop[@]}")" lc="$(median "${lmp_cpu[@]}")"
 lmp_version="$(sed -n 's/^Large-scale Atomic\/Molecular Massively Parallel Simulator - \(.*\)$/\1/p' <<< "$lmp_help" | head -1)"
 cpu_model="$(sed -n 's/^model name[[:space:]]*: //p' /proc/cpuinfo | head -1)"
+# Family and model tell apart CPUs that share a model name ("AMD EPYC": a Zen 3 with AVX2 and a
+# Zen 5 with AVX-512 gave vdem steps 2x apart), and the widest vectors it has.
+cpu_family="$(sed -n 's/^cpu family[[:space:]]*: //p' /proc/cpuinfo | head -1)"
+cpu_modelno="$(sed -n 's/^model[[:space:]]*: //p' /proc/cpuinfo | head -1)"
+cpu_flags=" $(sed -n 's/^flags[[:space:]]*: //p' /proc/cpuinfo | head -1) "
+if [[ $cpu_flags == *" avx512f "* ]]; then cpu_vec=AVX-512
+elif [[ $cpu_flags == *" avx2 "* ]]; then cpu_vec=AVX2
+else cpu_vec="no AVX2"; fi
 rev="$(git -C "$root" rev-parse --short HEAD 2> /dev/null || echo unknown)"
 git -C "$root" diff --quiet HEAD -- sim kernels contact integrators 2> /dev/null || rev="$rev+dirty"
 
 cat << EOF
 vdem vs LAMMPS, flat punch on the settled bed ($case_name, rolling $([[ $rolling == 1 ]] && echo "on, K^m = $k_rolling" || echo off))
 date      $(date -u '+%Y-%m-%d %H:%M UTC')
-machine   $(nproc) cores, ${cpu_model:-unknown CPU}, load average $(cut -d' ' -f1-3 /proc/loadavg)
+machine   $(nproc) cores, ${cpu_model:-unknown CPU} (family ${cpu_family:-?} model ${cpu_modelno:-?}, $cpu_vec), load average $(cut -d' ' -f1-3 /proc/loadavg)
 codes     vdem $rev ($vdem); LAMMPS ${lmp_version:-?} ($lmp$([[ ${#launcher[@]} -gt 0 ]] && echo ", ${launcher[*]}")$([[ ${#lmp_accel[@]} -gt 0 ]] && echo " ${lmp_accel[*]}"))
 scene     $natoms disks, $steps steps of dt = $dt s, $cores core(s), median of $repeats runs
 packing   $packing
