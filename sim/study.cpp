@@ -174,11 +174,11 @@ int run_study(const StudyOptions& o) {
   const int jobs = std::max(1, o.jobs > 0 ? o.jobs : cores);
   std::size_t pending = 0;
   for (const Child& c : cs) pending += !c.skipped;
-  // The last case starts while the one before it finishes: for that moment there is a thread
-  // more than cores (the team barriers then block, not spin).
   const int threads = study_case_threads(cores, jobs, pending);
   const bool tty = isatty(STDERR_FILENO);
-  std::fprintf(stderr, "study: %zu cases (%zu to run) in %s, %d at a time, %d thread(s) each\n",
+  std::fprintf(stderr,
+               "study: %zu cases (%zu to run) in %s, %d at a time, %d thread(s) each (the last "
+               "ones more, where cores would idle)\n",
                cs.size(), pending, folder.c_str(), jobs, threads);
   if (tty) std::fputs(std::string(cs.size() + 1, '\n').c_str(), stderr);
   install_stop_handlers();
@@ -189,6 +189,8 @@ int run_study(const StudyOptions& o) {
     while (running < jobs && next < cs.size()) {
       Child& c = cs[next++];
       if (c.skipped) continue;
+      // A last case starts while the one before it finishes: for that moment there is a thread
+      // more than cores (the team barriers then block, not spin).
       c.threads = study_case_threads(cores, jobs, pending--);
       spawn(c, o, folder, packing_of.at(deposition_key(scenes[std::size_t(&c - cs.data())])),
             c.threads);

@@ -56,8 +56,8 @@ TEST(PaperScenes, AllCasesShareOneDeposition) {
 }
 
 // The study's seven cases on the 2-core machine, two at a time: the first six run on one thread
-// each, the last alone on both (it ran on one while the other core idled: 85 -> 66 s for the
-// study, docs/performance.md, session 9). Then, for any pool: at least one thread a case, and the
+// each, the last alone on both (it ran on one while the other core idled for the 14-18 s a case
+// takes: docs/performance.md, session 9). Then, for any pool: at least one thread a case, and the
 // cases that can run side by side never given more threads in all than cores (or one each).
 TEST(Study, LastCasesTakeTheIdleCores) {
   std::vector<int> got;
