@@ -13,16 +13,18 @@
 //   torque on i = -a_i f_s + couple,   torque on j = -a_j f_s - couple,
 // because r_i x (f_n n + f_s t) = -a_i f_s and r_j x (...) = a_j f_s for unit n.
 //
-// Slots (PairLoads, one entry per pair in each array): force on i (x, y), torque on i, torque on
-// j; j receives minus the force. A pair that does not touch writes zeros and a fresh history, and
+// Slots (PackedPairLoad, one 32-byte record per pair): force on i (x, y), torque on i, torque on j;
+// j receives minus the force. A pair that does not touch writes zeros and a fresh history, and
 // books the energy its springs held as dissipated (its history is lost; Simulation::release does
 // the same for walls and the punch).
 #pragma once
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "../kernels/branchless.hpp"
@@ -87,12 +89,36 @@ struct PairBatchSummary {
   double worst_overlap_ratio = 0;  // largest overlap / smaller radius among touching pairs
 };
 
-// Each pair's load, structure of arrays indexed by pair.
-struct PairLoads {
-  double* fx;        // [F] force on i, x
-  double* fy;        // [F] force on i, y
-  double* torque_i;  // [F L]
-  double* torque_j;  // [F L]
+// One pair's load, a 32-byte record per pair: the gather reads a pair's whole load with one
+// vector load (as four separate arrays it was four loads from four cache lines).
+struct alignas(32) PackedPairLoad {
+  double fx, fy;    // [F] force on i; j receives minus it
+  double torque_i;  // [F L]
+  double torque_j;  // [F L]
+};
+
+// The loads of a list of n pairs (slot k is pair k), followed by the two records that the
+// gather's unused slots read (PairAdjacency). Adding them changes no sum's bits: x + (-0.0) is x
+// for every x, -0.0 included. The j side subtracts the force, so its pad's force is +0.0.
+class PairLoadBuffer {
+ public:
+  static constexpr PackedPairLoad j_pad{0.0, 0.0, -0.0, -0.0};
+  static constexpr PackedPairLoad i_pad{-0.0, -0.0, -0.0, -0.0};
+  void resize(std::size_t n_pairs) {
+    resize_reusing(slots_, n_pairs + 2);
+    slots_[n_pairs] = j_pad;
+    slots_[n_pairs + 1] = i_pad;
+  }
+  [[nodiscard]] std::size_t pairs() const noexcept {
+    return slots_.empty() ? 0 : slots_.size() - 2;
+  }
+  [[nodiscard]] PackedPairLoad* data() noexcept { return slots_.data(); }
+  [[nodiscard]] const PackedPairLoad* data() const noexcept { return slots_.data(); }
+  [[nodiscard]] PackedPairLoad& operator[](std::size_t k) noexcept { return slots_[k]; }
+  [[nodiscard]] const PackedPairLoad& operator[](std::size_t k) const noexcept { return slots_[k]; }
+
+ private:
+  std::vector<PackedPairLoad> slots_;
 };
 
 namespace detail {
@@ -108,6 +134,13 @@ struct alignas(64) PairBlock {
   double dx[pair_block], dy[pair_block];    // [L] x_i - x_j
   double dvx[pair_block], dvy[pair_block];  // [L/T] v_i - v_j
   double wi[pair_block], wj[pair_block];    // [1/T]
+};
+// The block's loads as the vector loop writes them, one array per component (a record written
+// from the `omp simd` loop becomes one scalar store per component and lane); store_pair_loads
+// transposes them into the PackedPairLoad records.
+struct alignas(64) PairBlockLoads {
+  double fx[pair_block], fy[pair_block];  // [F]
+  double ti[pair_block], tj[pair_block];  // [F L]
 };
 
 #if defined(__clang__)
@@ -161,12 +194,12 @@ template <class Model>
 inline void evaluate_pair_block(const typename Model::Coefficients& c, double dt,
                                 const PairBlock& __restrict b, const PairRadii& r, std::size_t n,
                                 const typename Model::History* __restrict h,
-                                typename Model::History* __restrict next, const PairLoads& load,
-                                PairBatchSummary& sum) noexcept {
+                                typename Model::History* __restrict next,
+                                PairBlockLoads& __restrict load, PairBatchSummary& sum) noexcept {
   double* __restrict lfx = load.fx;
   double* __restrict lfy = load.fy;
-  double* __restrict lti = load.torque_i;
-  double* __restrict ltj = load.torque_j;
+  double* __restrict lti = load.ti;
+  double* __restrict ltj = load.tj;
   const double* __restrict pri = r.ri;
   const double* __restrict prj = r.rj;
   const double* __restrict preff = r.r_eff;
@@ -229,6 +262,36 @@ inline void evaluate_pair_block(const typename Model::Coefficients& c, double dt
   sum.worst_overlap_ratio = branchless::max(sum.worst_overlap_ratio, worst);
 }
 
+// The block's loads into records: four pairs at a time by a 4 x 4 transpose (exact moves), the
+// rest one by one.
+#if defined(__clang__)
+[[gnu::noinline]]
+#else
+[[gnu::noinline, gnu::optimize("no-tree-vectorize")]]
+#endif
+inline void
+store_pair_loads(const PairBlockLoads& __restrict l, std::size_t n,
+                 PackedPairLoad* __restrict out) noexcept {
+  std::size_t m = 0;
+#if VDEM_HAVE_DOUBLE4
+  using simd4::Double4, simd4::shuffle;
+  static_assert(sizeof(PackedPairLoad) == sizeof(Double4));
+  for (; m + 4 <= n; m += 4) {
+    const Double4 fx = simd4::load(l.fx + m), fy = simd4::load(l.fy + m);
+    const Double4 ti = simd4::load(l.ti + m), tj = simd4::load(l.tj + m);
+    const Double4 f02 = shuffle<0, 4, 2, 6>(fx, fy);  // fx0 fy0 fx2 fy2
+    const Double4 f13 = shuffle<1, 5, 3, 7>(fx, fy);  // fx1 fy1 fx3 fy3
+    const Double4 t02 = shuffle<0, 4, 2, 6>(ti, tj);
+    const Double4 t13 = shuffle<1, 5, 3, 7>(ti, tj);
+    simd4::store(out + m, shuffle<0, 1, 4, 5>(f02, t02));
+    simd4::store(out + m + 1, shuffle<0, 1, 4, 5>(f13, t13));
+    simd4::store(out + m + 2, shuffle<2, 3, 6, 7>(f02, t02));
+    simd4::store(out + m + 3, shuffle<2, 3, 6, 7>(f13, t13));
+  }
+#endif
+  for (; m < n; ++m) out[m] = {l.fx[m], l.fy[m], l.ti[m], l.tj[m]};
+}
+
 }  // namespace detail
 
 // Evaluate pairs[begin, end): loads into slot k of `load`, the step's histories into next[k].
@@ -239,15 +302,17 @@ template <class Model>
 [[nodiscard]] inline PairBatchSummary evaluate_pairs(
     const typename Model::Coefficients& c, double dt, const PairParticles& p, const PairRadii& r,
     const PairIndex* pairs, const typename Model::History* h, typename Model::History* next,
-    const PairLoads& load, std::size_t begin, std::size_t end) noexcept {
+    PackedPairLoad* load, std::size_t begin, std::size_t end) noexcept {
   PairBatchSummary sum;
   detail::PairBlock block;
+  detail::PairBlockLoads block_loads;
   for (std::size_t base = begin; base < end; base += detail::pair_block) {
     const std::size_t n = std::min(detail::pair_block, end - base);
     detail::load_pair_block(p, pairs + base, n, block);
-    const PairLoads at{load.fx + base, load.fy + base, load.torque_i + base, load.torque_j + base};
     const PairRadii rb{r.ri + base, r.rj + base, r.r_eff + base};
-    detail::evaluate_pair_block<Model>(c, dt, block, rb, n, h + base, next + base, at, sum);
+    detail::evaluate_pair_block<Model>(c, dt, block, rb, n, h + base, next + base, block_loads,
+                                       sum);
+    detail::store_pair_loads(block_loads, n, load + base);
   }
   return sum;
 }
@@ -256,13 +321,28 @@ template <class Model>
 // j_pair[j_offset[k] .. j_offset[k + 1]) (increasing) and i in the contiguous pairs
 // [i_first[k], i_first[k + 1]). The j-side pairs (i < k) all precede the i-side ones, so summing
 // the j side then the i side is summing in pair order.
+//
+// The same, as a fixed row per particle: `slots[row * k ..]` holds its j-side pairs then its
+// i-side pairs, side_slots each, the unused slots the pads of PairLoadBuffer (index n_pairs for
+// the j side, n_pairs + 1 for the i side). The gather then runs the same straight code for every
+// particle, without the loop exits that mispredicted at every particle (a 2D packing has 4-6
+// contacts per disk; in the 7503-disk bed ~20 disks have more than 4 on one side). A particle
+// with more takes the lists: its first slot is long_row.
 struct PairAdjacency {
+  static constexpr std::size_t side_slots = 4;
+  static constexpr std::size_t row = 2 * side_slots;
+  static constexpr std::uint32_t long_row = 0xffffffffu;
   std::vector<std::uint32_t> j_offset, j_pair, i_first;
+  std::vector<std::uint32_t> slots;   // row per particle
   std::vector<std::uint32_t> cursor;  // scratch of build
-  // false if the list is not sorted by (i, j) (nothing is built then).
-  [[nodiscard]] bool build(const PairIndex* pairs, std::size_t n_pairs, std::size_t n) {
-    for (std::size_t k = 1; k < n_pairs; ++k)
+  std::size_t n_pairs = 0;
+  // false if the list is not sorted by (i, j), or has too many pairs for 32-bit slots (nothing is
+  // built then).
+  [[nodiscard]] bool build(const PairIndex* pairs, std::size_t n_pairs_in, std::size_t n) {
+    if (n_pairs_in >= std::size_t{long_row} - 2) return false;
+    for (std::size_t k = 1; k < n_pairs_in; ++k)
       if (!(pairs[k - 1] < pairs[k])) return false;
+    n_pairs = n_pairs_in;
     j_offset.assign(n + 1, 0);
     i_first.assign(n + 1, 0);
     for (std::size_t k = 0; k < n_pairs; ++k) ++j_offset[pairs[k].j + 1], ++i_first[pairs[k].i + 1];
@@ -273,6 +353,20 @@ struct PairAdjacency {
     resize_reusing(j_pair, n_pairs);
     cursor.assign(j_offset.begin(), j_offset.end() - 1);
     for (std::size_t k = 0; k < n_pairs; ++k) j_pair[cursor[pairs[k].j]++] = std::uint32_t(k);
+    resize_reusing(slots, row * n);
+    const auto j_pad = std::uint32_t(n_pairs), i_pad = std::uint32_t(n_pairs + 1);
+    for (std::size_t k = 0; k < n; ++k) {
+      std::uint32_t* r = slots.data() + row * k;
+      const std::uint32_t nj = j_offset[k + 1] - j_offset[k], ni = i_first[k + 1] - i_first[k];
+      if (nj > side_slots || ni > side_slots) {
+        std::fill(r, r + row, long_row);
+        continue;
+      }
+      for (std::uint32_t e = 0; e < side_slots; ++e) {
+        r[e] = e < nj ? j_pair[j_offset[k] + e] : j_pad;
+        r[side_slots + e] = e < ni ? i_first[k] + e : i_pad;
+      }
+    }
     return true;
   }
 };
@@ -280,36 +374,56 @@ struct PairAdjacency {
 // The gather: for each particle k in [begin, end), start values fx0[k], fy0[k] (and torque 0)
 // plus its pairs' loads in pair order, written to fx, fy, torque. j takes minus the force (an
 // exact negation) and torque_j; i takes the force and torque_i. Each particle's sums are in the
-// same order for any range, so any partition among threads gives the same bits. Returns false
-// if any result is not finite.
-[[nodiscard]] inline bool gather_pair_loads(const PairAdjacency& adj, const PairLoads& load,
+// same order for any range, so any partition among threads gives the same bits. `load` holds the
+// loads of the list adj was built from (load.pairs() == adj.n_pairs). Returns false if any result
+// is not finite.
+[[nodiscard]] inline bool gather_pair_loads(const PairAdjacency& adj, const PairLoadBuffer& load,
                                             const double* fx0, const double* fy0, std::size_t begin,
                                             std::size_t end, double* fx, double* fy,
                                             double* torque) noexcept {
+  assert(load.pairs() == adj.n_pairs);
+  constexpr std::size_t side = PairAdjacency::side_slots;
   const std::uint32_t* __restrict j_offset = adj.j_offset.data();
   const std::uint32_t* __restrict j_pair = adj.j_pair.data();
   const std::uint32_t* __restrict i_first = adj.i_first.data();
-  const double* __restrict lfx = load.fx;
-  const double* __restrict lfy = load.fy;
-  const double* __restrict lti = load.torque_i;
-  const double* __restrict ltj = load.torque_j;
+  const std::uint32_t* __restrict slots = adj.slots.data();
+  const PackedPairLoad* __restrict l = load.data();
   bool finite = true;
   for (std::size_t k = begin; k < end; ++k) {
+    const std::uint32_t* __restrict r = slots + PairAdjacency::row * k;
     double sx = fx0[k], sy = fy0[k], st = 0;
-    // Not unrolled: the lists are a few pairs long, and GCC's unrolled versions of such short
-    // loops measured slower (docs/performance.md).
-#pragma GCC unroll 1
-    for (std::uint32_t e = j_offset[k]; e < j_offset[k + 1]; ++e) {
-      const std::uint32_t q = j_pair[e];
-      sx -= lfx[q];
-      sy -= lfy[q];
-      st += ltj[q];
-    }
-#pragma GCC unroll 1
-    for (std::uint32_t q = i_first[k]; q < i_first[k + 1]; ++q) {
-      sx += lfx[q];
-      sy += lfy[q];
-      st += lti[q];
+    if (r[0] == PairAdjacency::long_row) [[unlikely]] {
+      for (std::uint32_t e = j_offset[k]; e < j_offset[k + 1]; ++e) {
+        const PackedPairLoad& q = l[j_pair[e]];
+        sx -= q.fx, sy -= q.fy, st += q.torque_j;
+      }
+      for (std::uint32_t e = i_first[k]; e < i_first[k + 1]; ++e) {
+        const PackedPairLoad& q = l[e];
+        sx += q.fx, sy += q.fy, st += q.torque_i;
+      }
+    } else {
+#if VDEM_HAVE_DOUBLE4
+      // Lanes (fx, fy, torque, -): the j side adds the record with its force negated (x + (-y)
+      // is x - y exactly) and its torque_j in lane 3, moved to lane 2 for the i side's torque_i.
+      using simd4::Double4, simd4::Bits4;
+      constexpr long long sign = std::numeric_limits<long long>::min();
+      const Bits4 negate_force = {sign, sign, 0, 0};
+      Double4 acc = {sx, sy, 0.0, 0.0};
+      for (std::size_t e = 0; e < side; ++e)
+        acc += Double4(Bits4(simd4::load(l + r[e])) ^ negate_force);
+      acc = simd4::shuffle<0, 1, 3, 3>(acc, acc);
+      for (std::size_t e = side; e < 2 * side; ++e) acc += simd4::load(l + r[e]);
+      sx = acc[0], sy = acc[1], st = acc[2];
+#else
+      for (std::size_t e = 0; e < side; ++e) {
+        const PackedPairLoad& q = l[r[e]];
+        sx -= q.fx, sy -= q.fy, st += q.torque_j;
+      }
+      for (std::size_t e = side; e < 2 * side; ++e) {
+        const PackedPairLoad& q = l[r[e]];
+        sx += q.fx, sy += q.fy, st += q.torque_i;
+      }
+#endif
     }
     fx[k] = sx;
     fy[k] = sy;

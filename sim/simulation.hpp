@@ -462,7 +462,7 @@ class Simulation {
     resize_reusing(pair_next_, pairs.size());
     resize_reusing(old_pairs_, pairs.size());
     std::copy(pairs.begin(), pairs.end(), old_pairs_.begin());
-    for (auto* a : {&load_fx_, &load_fy_, &load_ti_, &load_tj_}) resize_reusing(*a, pairs.size());
+    pair_loads_.resize(pairs.size());
     pair_radii(p_.radius.data(), pairs.data(), pairs.size(), pair_ri_, pair_rj_, pair_r_eff_);
     const std::size_t n = p_.size();
     if (!adjacency_.build(pairs.data(), pairs.size(), n))
@@ -594,7 +594,7 @@ class Simulation {
     const PairIndex* pp = pairs.data();
     const auto* h = pair_history_.data();
     auto* next = pair_next_.data();
-    const PairLoads load{load_fx_.data(), load_fy_.data(), load_ti_.data(), load_tj_.data()};
+    PackedPairLoad* load = pair_loads_.data();
     PairBatchSummary* summary = chunk_summary_.data();
     const auto me = std::size_t(omp_get_thread_num());
     {
@@ -613,13 +613,12 @@ class Simulation {
   // gathered with their side loads. No barrier.
   void gather_contacts() {
     const std::size_t n = p_.size();
-    const PairLoads load{load_fx_.data(), load_fy_.data(), load_ti_.data(), load_tj_.data()};
     const auto me = std::size_t(omp_get_thread_num());
     bool finite = true, sides_finite = true;
     for (std::size_t b; (b = gather_runs_.next(me)) != StealingRuns::none;) {
       const std::size_t first = b * gather_block, last = std::min(n, first + gather_block);
-      finite &= gather_pair_loads(adjacency_, load, weight_x_.data(), weight_y_.data(), first, last,
-                                  p_.fx.data(), p_.fy.data(), p_.torque.data());
+      finite &= gather_pair_loads(adjacency_, pair_loads_, weight_x_.data(), weight_y_.data(),
+                                  first, last, p_.fx.data(), p_.fy.data(), p_.torque.data());
       sides_finite &= add_side_loads(side_ranges(first, last));
     }
     if (!finite) {
@@ -937,9 +936,9 @@ class Simulation {
   std::vector<std::uint32_t> identity_;
   HistoryCarryScratch carry_scratch_;
   std::vector<typename PairModel::History> pair_history_, pair_next_;
-  std::vector<double> load_fx_, load_fy_, load_ti_, load_tj_;  // per pair: PairLoads
-  std::vector<double> pair_ri_, pair_rj_, pair_r_eff_;         // per pair: PairRadii
-  PairAdjacency adjacency_;                                    // which pairs each particle gathers
+  PairLoadBuffer pair_loads_;                           // per pair
+  std::vector<double> pair_ri_, pair_rj_, pair_r_eff_;  // per pair: PairRadii
+  PairAdjacency adjacency_;                             // which pairs each particle gathers
 
   std::vector<WallCandidate> wall_cand_;
   std::vector<typename WallModel::History> wall_history_, wall_next_;
@@ -990,7 +989,7 @@ auto Simulation<PairModel, WallModel>::contact_records() const -> std::vector<Co
   };
   visit_touching(
       [&](std::size_t k, const ContactKinematics& g) {
-        record(pairs[k].i, pairs[k].j, {load_fx_[k], load_fy_[k]}, g);
+        record(pairs[k].i, pairs[k].j, {pair_loads_[k].fx, pair_loads_[k].fy}, g);
       },
       [&](std::size_t c, const ContactKinematics& g) {
         record(wall_cand_[c].particle, -1 - std::int64_t(wall_cand_[c].wall),

@@ -11,6 +11,7 @@
 #include <rapidcheck/gtest.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -103,11 +104,10 @@ void check_against_composition() {
     h[k] =
         narrowed<Model, typename Model::History>(random_history(paper, uniform(1e-4, 0.2) * reach));
   }
-  std::vector<double> slots(4 * n_pairs, -1.0);
-  const PairLoads load{&slots[0], &slots[n_pairs], &slots[2 * n_pairs], &slots[3 * n_pairs]};
+  std::vector<PackedPairLoad> load(n_pairs, {-1.0, -1.0, -1.0, -1.0});
   const PairBatchSummary got =
       evaluate_pairs<Model>(Model::prepare(prm), dt, s.view(), s.radii(), s.pairs.data(), h.data(),
-                            next.data(), load, 0, n_pairs);
+                            next.data(), load.data(), 0, n_pairs);
   Dissipation want;
   double loss_tol = 0;
   std::size_t contacts = 0;
@@ -115,7 +115,7 @@ void check_against_composition() {
   for (std::size_t k = 0; k < n_pairs; ++k) {
     const PairIndex q = s.pairs[k];
     const auto g = disk_disk(s.disk(q.i), s.disk(q.j));
-    const double l[4] = {load.fx[k], load.fy[k], load.torque_i[k], load.torque_j[k]};
+    const double l[4] = {load[k].fx, load[k].fy, load[k].torque_i, load[k].torque_j};
     if (!g.in_contact()) {
       RC_ASSERT(l[0] == 0.0 && l[1] == 0.0 && l[2] == 0.0 && l[3] == 0.0);
       RC_ASSERT(next[k].normal.max_overlap == 0.0);
@@ -203,13 +203,17 @@ TEST(PairBatch, EvaluatesOnlyItsRange) {
   s.pairs = {{0, 1}, {1, 2}, {2, 3}};
   const auto c = PaperModel::prepare({{1e3, 2}, {1e3, 0.5}, {10, 0.1, 1, 0}});
   std::vector<PaperModel::History> h(3), next(3, {{7}, {7}, {7}});
-  std::vector<double> slots(12, 7.0);  // 3 pairs: fx[0..2], fy[3..5], torque_i, torque_j
-  const PairLoads load{&slots[0], &slots[3], &slots[6], &slots[9]};
+  std::vector<PackedPairLoad> load(3, {7.0, 7.0, 7.0, 7.0});
   const auto sum = evaluate_pairs<PaperModel>(c, 1e-4, s.view(), s.radii(), s.pairs.data(),
-                                              h.data(), next.data(), load, 1, 2);
+                                              h.data(), next.data(), load.data(), 1, 2);
   EXPECT_EQ(sum.contacts, 1u);
-  EXPECT_NEAR(load.fx[1], -1e3 * 0.1, 1e-12);  // K1 overlap, pushing i = 1 towards -x
-  for (int k : {0, 2, 3, 5, 6, 8, 9, 11}) EXPECT_EQ(slots[std::size_t(k)], 7.0) << k;
+  EXPECT_NEAR(load[1].fx, -1e3 * 0.1, 1e-12);  // K1 overlap, pushing i = 1 towards -x
+  for (std::size_t k : {0, 2}) {
+    EXPECT_EQ(load[k].fx, 7.0) << k;
+    EXPECT_EQ(load[k].fy, 7.0) << k;
+    EXPECT_EQ(load[k].torque_i, 7.0) << k;
+    EXPECT_EQ(load[k].torque_j, 7.0) << k;
+  }
   EXPECT_EQ(next[0].normal.max_overlap, 7.0);
   EXPECT_EQ(next[2].normal.max_overlap, 7.0);
   EXPECT_NEAR(next[1].normal.max_overlap, 0.1, 1e-15);
@@ -220,35 +224,42 @@ TEST(PairBatch, CountsCoincidentCentres) {
   Scene s{{1, 1}, {2, 2}, {0, 0}, {0, 0}, {0, 0}, {0.5, 0.5}, {{0, 1}}, {}, {}, {}, {}};
   const auto c = NoRollingModel::prepare({{1e3, 2}, {1e3, 0.5}, {}});
   std::vector<NoRollingModel::History> h(1), next(1);
-  std::vector<double> slots(4);
-  const PairLoads load{&slots[0], &slots[1], &slots[2], &slots[3]};
+  PackedPairLoad load{};
   const auto sum = evaluate_pairs<NoRollingModel>(c, 1e-4, s.view(), s.radii(), s.pairs.data(),
-                                                  h.data(), next.data(), load, 0, 1);
+                                                  h.data(), next.data(), &load, 0, 1);
   EXPECT_EQ(sum.coincident, 1u);
   EXPECT_EQ(sum.contacts, 1u);
 }
 
 // The gather against a brute-force scatter: every pair, in list order, adds its load to i and
 // minus its force and its torque_j to j. Both sum each particle's terms in pair order, so the
-// results are equal bitwise, for any split of the particles into ranges.
+// results are equal bitwise (signs of zero included), for any split of the particles into ranges.
+// The density runs from ~1 pair per particle (every one in a fixed row, most slots pads) to ~15
+// (most in the long-row lists); start values are sometimes -0.0 and +0.0, which a pad must keep.
 RC_GTEST_PROP(PairBatch, GatherIsTheScatterInPairOrderBitwise, ()) {
   const auto n = *rc::gen::inRange<std::size_t>(1, 60);
+  const int one_in = *rc::gen::inRange(2, 40);
   std::vector<PairIndex> pairs;
   for (std::uint32_t i = 0; i < n; ++i)
     for (std::uint32_t j = i + 1; j < n; ++j)
-      if (*rc::gen::inRange(0, 4) == 0) pairs.push_back({i, j});
+      if (*rc::gen::inRange(0, one_in) == 0) pairs.push_back({i, j});
   const std::size_t np = pairs.size();
-  std::vector<double> slots(4 * np);
-  for (double& v : slots) v = uniform(-9, 9);
-  const PairLoads load{slots.data(), slots.data() + np, slots.data() + 2 * np,
-                       slots.data() + 3 * np};
+  PairLoadBuffer load;
+  load.resize(np);
+  RC_ASSERT(load.pairs() == np);
+  for (std::size_t q = 0; q < np; ++q)
+    load[q] = {uniform(-9, 9), uniform(-9, 9), uniform(-9, 9), uniform(-9, 9)};
+  auto start = [] {
+    const int kind = *rc::gen::inRange(0, 4);
+    return kind == 0 ? -0.0 : kind == 1 ? 0.0 : uniform(-1, 1);
+  };
   std::vector<double> fx0(n), fy0(n);
-  for (std::size_t k = 0; k < n; ++k) fx0[k] = uniform(-1, 1), fy0[k] = uniform(-1, 1);
+  for (std::size_t k = 0; k < n; ++k) fx0[k] = start(), fy0[k] = start();
   std::vector<double> want_x = fx0, want_y = fy0, want_t(n, 0.0);
   for (std::size_t q = 0; q < np; ++q) {
     const auto [i, j] = pairs[q];
-    want_x[i] += load.fx[q], want_y[i] += load.fy[q], want_t[i] += load.torque_i[q];
-    want_x[j] -= load.fx[q], want_y[j] -= load.fy[q], want_t[j] += load.torque_j[q];
+    want_x[i] += load[q].fx, want_y[i] += load[q].fy, want_t[i] += load[q].torque_i;
+    want_x[j] -= load[q].fx, want_y[j] -= load[q].fy, want_t[j] += load[q].torque_j;
   }
   PairAdjacency adj;
   RC_ASSERT(adj.build(pairs.data(), np, n));
@@ -258,17 +269,36 @@ RC_GTEST_PROP(PairBatch, GatherIsTheScatterInPairOrderBitwise, ()) {
                               tq.data()));
   RC_ASSERT(gather_pair_loads(adj, load, fx0.data(), fy0.data(), split, n, fx.data(), fy.data(),
                               tq.data()));
+  auto bits = [](double v) { return std::bit_cast<std::uint64_t>(v); };
   for (std::size_t k = 0; k < n; ++k) {
-    RC_ASSERT(fx[k] == want_x[k]);
-    RC_ASSERT(fy[k] == want_y[k]);
-    RC_ASSERT(tq[k] == want_t[k]);
+    RC_ASSERT(bits(fx[k]) == bits(want_x[k]));
+    RC_ASSERT(bits(fy[k]) == bits(want_y[k]));
+    RC_ASSERT(bits(tq[k]) == bits(want_t[k]));
   }
   if (np > 0) {  // a non-finite load is reported by the range that holds its particle
-    load.torque_j[0] = std::numeric_limits<double>::infinity();
+    load[0].torque_j = std::numeric_limits<double>::infinity();
     const std::uint32_t j = pairs[0].j;
     RC_ASSERT(!gather_pair_loads(adj, load, fx0.data(), fy0.data(), j, j + 1, fx.data(), fy.data(),
                                  tq.data()));
   }
+}
+
+// The rows: up to side_slots pairs a side in pair order and the pads after them; more on either
+// side and the particle takes the lists. Particle 0 is i in 5 pairs (long row), 5 is j in 5 (long
+// row), 1 is i in (1, 2) and j in (0, 1), 6 is in no pair.
+TEST(PairBatch, AdjacencyRowsHoldTheSidesInPairOrderAndThePads) {
+  const std::vector<PairIndex> pairs = {{0, 1}, {0, 2}, {0, 3}, {0, 4}, {0, 5},
+                                        {1, 2}, {1, 5}, {2, 5}, {3, 5}, {4, 5}};
+  PairAdjacency adj;
+  ASSERT_TRUE(adj.build(pairs.data(), pairs.size(), 7));
+  constexpr std::size_t row = PairAdjacency::row;
+  const std::uint32_t jp = 10, ip = 11, lr = PairAdjacency::long_row;
+  EXPECT_EQ(adj.slots[0], lr);
+  EXPECT_EQ(adj.slots[row * 5], lr);
+  const std::vector<std::uint32_t> one(adj.slots.begin() + row, adj.slots.begin() + 2 * row);
+  EXPECT_EQ(one, (std::vector<std::uint32_t>{0, jp, jp, jp, 5, 6, ip, ip}));
+  const std::vector<std::uint32_t> six(adj.slots.begin() + 6 * row, adj.slots.end());
+  EXPECT_EQ(six, (std::vector<std::uint32_t>{jp, jp, jp, jp, ip, ip, ip, ip}));
 }
 
 TEST(PairBatch, AdjacencyRefusesAnUnsortedList) {

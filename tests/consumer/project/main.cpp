@@ -30,11 +30,10 @@ int main() {
   std::vector<double> ri, rj, r_eff;
   vdem::pair_radii(radius, &pair, 1, ri, rj, r_eff);
   Model::History h{}, next{};
-  double slots[4] = {};
-  const vdem::PairLoads load{&slots[0], &slots[1], &slots[2], &slots[3]};
+  vdem::PackedPairLoad load{};
   const auto sum = vdem::evaluate_pairs<Model>(Model::prepare(p), 1e-3, {xv.data(), zero},
                                                {ri.data(), rj.data(), r_eff.data()}, &pair, &h,
-                                               &next, load, 0, 1);
-  std::printf("vdem consumer: pair kernel force %.6f, %zu contact\n", slots[0], sum.contacts);
-  return sum.contacts == 1 && std::abs(slots[0] - expected) < 1e-9 ? 0 : 2;
+                                               &next, &load, 0, 1);
+  std::printf("vdem consumer: pair kernel force %.6f, %zu contact\n", load.fx, sum.contacts);
+  return sum.contacts == 1 && std::abs(load.fx - expected) < 1e-9 ? 0 : 2;
 }
