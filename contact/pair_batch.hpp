@@ -25,6 +25,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <span>
 #include <vector>
 
 #include "../kernels/branchless.hpp"
@@ -121,6 +122,83 @@ class PairLoadBuffer {
   std::vector<PackedPairLoad> slots_;
 };
 
+// The contact history of a pair list, one array per state variable: the normal law's largest
+// overlap D, the sliding spring's f_s and the rolling spring's m_c (the last two only in models
+// with those laws). The vector loop loads and stores each as whole vectors; as 24-byte records
+// they cost ~20 shuffles per four pairs, and the kernel ~9 % of its time (docs/performance.md).
+// Slot k is Model::History of pair k, as get/set give it.
+template <class Model>
+class PairHistory {
+ public:
+  using History = typename Model::History;
+  static_assert(sizeof(typename Model::NormalLaw::State) == sizeof(double));
+  struct Read {  // nullptr for a law the model does not have
+    const double* normal = nullptr;
+    const double* tangential = nullptr;
+    const double* rolling = nullptr;
+  };
+  struct Write {
+    double* normal = nullptr;
+    double* tangential = nullptr;
+    double* rolling = nullptr;
+  };
+
+  PairHistory() = default;
+  explicit PairHistory(std::size_t n) { resize(n); }
+  // n slots: those kept keep their history, new ones are History{} (all zero).
+  void resize(std::size_t n) {
+    resize_reusing(normal_, n);
+    if constexpr (Model::has_tangential) resize_reusing(tangential_, n);
+    if constexpr (Model::has_rolling) resize_reusing(rolling_, n);
+  }
+  [[nodiscard]] std::size_t size() const noexcept { return normal_.size(); }
+  [[nodiscard]] History get(std::size_t k) const noexcept {
+    History h{};
+    h.normal.max_overlap = normal_[k];
+    if constexpr (Model::has_tangential) h.tangential.force = tangential_[k];
+    if constexpr (Model::has_rolling) h.rolling.moment = rolling_[k];
+    return h;
+  }
+  void set(std::size_t k, const History& h) noexcept {
+    normal_[k] = h.normal.max_overlap;
+    if constexpr (Model::has_tangential) tangential_[k] = h.tangential.force;
+    if constexpr (Model::has_rolling) rolling_[k] = h.rolling.moment;
+  }
+  // Pointers to slot `first` on.
+  [[nodiscard]] Read read(std::size_t first = 0) const noexcept {
+    Read r{normal_.data() + first, nullptr, nullptr};
+    if constexpr (Model::has_tangential) r.tangential = tangential_.data() + first;
+    if constexpr (Model::has_rolling) r.rolling = rolling_.data() + first;
+    return r;
+  }
+  [[nodiscard]] Write write(std::size_t first = 0) noexcept {
+    Write w{normal_.data() + first, nullptr, nullptr};
+    if constexpr (Model::has_tangential) w.tangential = tangential_.data() + first;
+    if constexpr (Model::has_rolling) w.rolling = rolling_.data() + first;
+    return w;
+  }
+  // Slot m takes old's slot source[m], or History{} where source[m] is no_old_pair
+  // (carry_sources); size() becomes source.size().
+  void carry_from(const PairHistory& old, std::span<const std::uint32_t> source) {
+    resize(source.size());
+    auto carry = [&](std::vector<double>& to, const std::vector<double>& from) {
+      for (std::size_t m = 0; m < source.size(); ++m)
+        to[m] = source[m] == no_old_pair ? 0.0 : from[source[m]];
+    };
+    carry(normal_, old.normal_);
+    if constexpr (Model::has_tangential) carry(tangential_, old.tangential_);
+    if constexpr (Model::has_rolling) carry(rolling_, old.rolling_);
+  }
+  friend void swap(PairHistory& a, PairHistory& b) noexcept {
+    a.normal_.swap(b.normal_);
+    a.tangential_.swap(b.tangential_);
+    a.rolling_.swap(b.rolling_);
+  }
+
+ private:
+  std::vector<double> normal_, tangential_, rolling_;
+};
+
 namespace detail {
 
 // A block of pairs' inputs, copied to contiguous arrays (L1-resident: 6 KB) so that the law
@@ -193,9 +271,15 @@ load_pair_block(const PairParticles& p, const PairIndex* __restrict pairs, std::
 template <class Model>
 inline void evaluate_pair_block(const typename Model::Coefficients& c, double dt,
                                 const PairBlock& __restrict b, const PairRadii& r, std::size_t n,
-                                const typename Model::History* __restrict h,
-                                typename Model::History* __restrict next,
+                                const typename PairHistory<Model>::Read& h,
+                                const typename PairHistory<Model>::Write& next,
                                 PairBlockLoads& __restrict load, PairBatchSummary& sum) noexcept {
+  const double* __restrict h_normal = h.normal;
+  const double* __restrict h_tangential = h.tangential;
+  const double* __restrict h_rolling = h.rolling;
+  double* __restrict next_normal = next.normal;
+  double* __restrict next_tangential = next.tangential;
+  double* __restrict next_rolling = next.rolling;
   double* __restrict lfx = load.fx;
   double* __restrict lfy = load.fy;
   double* __restrict lti = load.ti;
@@ -217,19 +301,20 @@ inline void evaluate_pair_block(const typename Model::Coefficients& c, double dt
     const double inv = 1.0 / dist;
     const double nx = dx * inv, ny = dy * inv;
     const double overlap = reach - dist;
-    const typename Model::History& old = h[m];
-    // Written field by field: a History local copied at the end stops the vectoriser.
-    typename Model::History& fresh = next[m];
+    typename Model::History old;
+    old.normal.max_overlap = h_normal[m];
+    if constexpr (Model::has_tangential) old.tangential.force = h_tangential[m];
+    if constexpr (Model::has_rolling) old.rolling.moment = h_rolling[m];
     const auto nr = Model::NormalLaw::evaluate(c.normal, old.normal, overlap);
     const double fn = nr.force;
     double fs = 0, ti = 0, tj = 0, s_loss = 0, s_release = 0, r_loss = 0, r_release = 0;
-    fresh.normal.max_overlap = touch ? nr.next.max_overlap : 0.0;
+    next_normal[m] = touch ? nr.next.max_overlap : 0.0;
     if constexpr (Model::has_tangential) {
       const double ai = ri - 0.5 * overlap, aj = rj - 0.5 * overlap;
       const double vt = b.dvx[m] * -ny + b.dvy[m] * nx - (ai * b.wi[m] + aj * b.wj[m]);
       const auto tr = Model::TangentialLaw::evaluate(c.tangential, old.tangential, vt, fn, dt);
       fs = tr.force;
-      fresh.tangential.force = touch ? tr.next.force : 0.0;
+      next_tangential[m] = touch ? tr.next.force : 0.0;
       s_loss = tr.dissipated;
       s_release = Model::TangentialLaw::stored_energy(c.tangential, old.tangential);
       ti = -ai * fs;
@@ -239,7 +324,7 @@ inline void evaluate_pair_block(const typename Model::Coefficients& c, double dt
       const double r_eff = preff[m];
       const auto rr =
           Model::RollingLaw::evaluate(c.rolling, old.rolling, b.wi[m] - b.wj[m], fn, r_eff, dt);
-      fresh.rolling.moment = touch ? rr.next.moment : 0.0;
+      next_rolling[m] = touch ? rr.next.moment : 0.0;
       r_loss = rr.dissipated;
       r_release = Model::RollingLaw::stored_energy(c.rolling, old.rolling, r_eff);
       ti += rr.torque;
@@ -299,10 +384,14 @@ store_pair_loads(const PairBlockLoads& __restrict l, std::size_t n,
 // non-finite loads and is counted in `coincident` for the caller to report. The result depends on
 // begin and end only through the blocks of detail::pair_block pairs summed in order.
 template <class Model>
-[[nodiscard]] inline PairBatchSummary evaluate_pairs(
-    const typename Model::Coefficients& c, double dt, const PairParticles& p, const PairRadii& r,
-    const PairIndex* pairs, const typename Model::History* h, typename Model::History* next,
-    PackedPairLoad* load, std::size_t begin, std::size_t end) noexcept {
+[[nodiscard]] inline PairBatchSummary evaluate_pairs(const typename Model::Coefficients& c,
+                                                     double dt, const PairParticles& p,
+                                                     const PairRadii& r, const PairIndex* pairs,
+                                                     const typename PairHistory<Model>::Read& h,
+                                                     const typename PairHistory<Model>::Write& next,
+                                                     PackedPairLoad* load, std::size_t begin,
+                                                     std::size_t end) noexcept {
+  auto at = [](auto* p, std::size_t k) { return p ? p + k : p; };
   PairBatchSummary sum;
   detail::PairBlock block;
   detail::PairBlockLoads block_loads;
@@ -310,8 +399,11 @@ template <class Model>
     const std::size_t n = std::min(detail::pair_block, end - base);
     detail::load_pair_block(p, pairs + base, n, block);
     const PairRadii rb{r.ri + base, r.rj + base, r.r_eff + base};
-    detail::evaluate_pair_block<Model>(c, dt, block, rb, n, h + base, next + base, block_loads,
-                                       sum);
+    const typename PairHistory<Model>::Read hb{at(h.normal, base), at(h.tangential, base),
+                                               at(h.rolling, base)};
+    const typename PairHistory<Model>::Write nb{at(next.normal, base), at(next.tangential, base),
+                                                at(next.rolling, base)};
+    detail::evaluate_pair_block<Model>(c, dt, block, rb, n, hb, nb, block_loads, sum);
     detail::store_pair_loads(block_loads, n, load + base);
   }
   return sum;

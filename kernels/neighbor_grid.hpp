@@ -389,19 +389,21 @@ struct HistoryCarryScratch {
   std::vector<std::pair<std::uint32_t, std::uint32_t>> entries;  // (other particle, old pair)
 };
 
-// Carry per-pair history from an old pair list to a new one, by particle identity: the new pair
-// (a, b) takes the history of the old pair {old_index_of_new[a], old_index_of_new[b]} in either
-// order, else History{}. O(N + pairs): the old pairs are bucketed by their lower old index, and
-// each new pair scans one bucket (a few entries). Old pairs naming a particle >= N are ignored;
-// if an old pair appears twice, the first occurrence wins.
-template <class History>
-void carry_history(std::span<const PairIndex> old_pairs, std::span<const History> old_history,
-                   std::span<const PairIndex> new_pairs, std::span<History> new_history,
-                   std::span<const std::uint32_t> old_index_of_new, HistoryCarryScratch& s) {
-  assert(old_history.size() >= old_pairs.size());
-  assert(new_history.size() >= new_pairs.size());
+// carry_sources' mark of a new pair that continues no old one.
+inline constexpr std::uint32_t no_old_pair = 0xffffffffu;
+
+// Which old pair each new pair continues, by particle identity: the new pair (a, b) continues the
+// old pair {old_index_of_new[a], old_index_of_new[b]} in either order; source[m] is its index in
+// old_pairs, else no_old_pair. O(N + pairs): the old pairs are bucketed by their lower old index,
+// and each new pair scans one bucket (a few entries). Old pairs naming a particle >= N are
+// ignored; if an old pair appears twice, the first occurrence wins. source.size() >= new pairs.
+inline void carry_sources(std::span<const PairIndex> old_pairs,
+                          std::span<const PairIndex> new_pairs,
+                          std::span<const std::uint32_t> old_index_of_new, HistoryCarryScratch& s,
+                          std::span<std::uint32_t> source) {
+  assert(source.size() >= new_pairs.size());
   const std::size_t n = old_index_of_new.size();
-  const std::size_t n_old = std::min(old_pairs.size(), old_history.size());
+  const std::size_t n_old = old_pairs.size();
   auto& start = s.row_start;
   start.assign(n + 1, 0);
   for (std::size_t k = 0; k < n_old; ++k) {
@@ -418,23 +420,48 @@ void carry_history(std::span<const PairIndex> old_pairs, std::span<const History
     const auto [p, q] = std::minmax(old_pairs[k].i, old_pairs[k].j);
     if (q < n) s.entries[--start[p]] = {q, static_cast<std::uint32_t>(k)};
   }
-  const std::size_t n_new = std::min(new_pairs.size(), new_history.size());
-  for (std::size_t m = 0; m < n_new; ++m) {
+  for (std::size_t m = 0; m < new_pairs.size(); ++m) {
     const PairIndex np = new_pairs[m];
-    History h{};
+    std::uint32_t from = no_old_pair;
     if (np.i < n && np.j < n) {
       const auto [p, q] = std::minmax(old_index_of_new[np.i], old_index_of_new[np.j]);
       if (q < n) {
         for (std::uint32_t e = start[p]; e < start[p + 1]; ++e) {
           if (s.entries[e].first == q) {
-            h = old_history[s.entries[e].second];
+            from = s.entries[e].second;
             break;
           }
         }
       }
     }
-    new_history[m] = h;
+    source[m] = from;
   }
+}
+
+// Carry per-pair history from an old pair list to a new one (carry_sources): the new pair takes
+// the history of the old pair it continues, else History{}. `source` is scratch (resized).
+template <class History>
+void carry_history(std::span<const PairIndex> old_pairs, std::span<const History> old_history,
+                   std::span<const PairIndex> new_pairs, std::span<History> new_history,
+                   std::span<const std::uint32_t> old_index_of_new, HistoryCarryScratch& s,
+                   std::vector<std::uint32_t>& source) {
+  assert(old_history.size() >= old_pairs.size());
+  assert(new_history.size() >= new_pairs.size());
+  const std::size_t n_old = std::min(old_pairs.size(), old_history.size());
+  const std::size_t n_new = std::min(new_pairs.size(), new_history.size());
+  resize_reusing(source, n_new);
+  carry_sources(old_pairs.first(n_old), new_pairs.first(n_new), old_index_of_new, s, source);
+  for (std::size_t m = 0; m < n_new; ++m)
+    new_history[m] = source[m] == no_old_pair ? History{} : old_history[source[m]];
+}
+
+template <class History>
+void carry_history(std::span<const PairIndex> old_pairs, std::span<const History> old_history,
+                   std::span<const PairIndex> new_pairs, std::span<History> new_history,
+                   std::span<const std::uint32_t> old_index_of_new, HistoryCarryScratch& s) {
+  std::vector<std::uint32_t> source;
+  carry_history<History>(old_pairs, old_history, new_pairs, new_history, old_index_of_new, s,
+                         source);
 }
 
 template <class History>

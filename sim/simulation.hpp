@@ -217,7 +217,7 @@ class Simulation {
   }
 
   void commit() {
-    std::swap(pair_history_, pair_next_);
+    swap(pair_history_, pair_next_);  // PairHistory's own: three vectors
     std::swap(wall_history_, wall_next_);
     std::swap(punch_history_, punch_next_);
     ledger_.dissipated += pending_.dissipated;
@@ -312,7 +312,7 @@ class Simulation {
       if (r.max_overlap > 0) out.push_back(r);
     };
     for (std::size_t k = 0; k < pairs.size() && k < pair_history_.size(); ++k)
-      record(p_.id[pairs[k].i], p_.id[pairs[k].j], pair_history_[k]);
+      record(p_.id[pairs[k].i], p_.id[pairs[k].j], pair_history_.get(k));
     for (std::size_t c = 0; c < wall_cand_.size() && c < wall_history_.size(); ++c)
       record(p_.id[wall_cand_[c].particle], -1 - std::int64_t(wall_cand_[c].wall),
              wall_history_[c]);
@@ -351,13 +351,15 @@ class Simulation {
                                      return x.i != y.i ? x.i < y.i : x.j < y.j;
                                    });
         if (it == pairs.end() || it->i != q.i || it->j != q.j) continue;
-        auto& h = pair_history_[std::size_t(it - pairs.begin())];
+        const auto slot = std::size_t(it - pairs.begin());
+        auto h = pair_history_.get(slot);
         fill(h, r);
         // The spring sign convention is for (i, j) = (a, b); a reversed pair flips it.
         if (q.i != std::uint32_t(a)) {
           if constexpr (PairModel::has_tangential) h.tangential.force = -h.tangential.force;
           if constexpr (PairModel::has_rolling) h.rolling.moment = -h.rolling.moment;
         }
+        pair_history_.set(slot, h);
         ++placed;
       } else if (r.b == punch_record) {
         for (std::size_t c = 0; c < punch_cand_.size(); ++c)
@@ -455,11 +457,13 @@ class Simulation {
     for (std::size_t k = 0; k < identity_.size(); ++k) identity_[k] = std::uint32_t(k);
     // The carried history is written to pair_next_ and swapped in. pair_next_ and the loads need
     // no clearing: every evaluation writes each of their slots.
-    resize_reusing(pair_next_, pairs.size());
-    carry_history<typename PairModel::History>(old_pairs_, pair_history_, pairs, pair_next_,
-                                               identity_, carry_scratch_);
-    std::swap(pair_history_, pair_next_);
-    resize_reusing(pair_next_, pairs.size());
+    resize_reusing(carry_source_, pairs.size());
+    carry_sources(std::span<const PairIndex>(old_pairs_)
+                      .first(std::min(old_pairs_.size(), pair_history_.size())),
+                  pairs, identity_, carry_scratch_, carry_source_);
+    pair_next_.carry_from(pair_history_, carry_source_);
+    swap(pair_history_, pair_next_);
+    pair_next_.resize(pairs.size());
     resize_reusing(old_pairs_, pairs.size());
     std::copy(pairs.begin(), pairs.end(), old_pairs_.begin());
     pair_loads_.resize(pairs.size());
@@ -592,8 +596,8 @@ class Simulation {
     const auto& coeff = pair_coeff_;
     const double dt = c_.dt;
     const PairIndex* pp = pairs.data();
-    const auto* h = pair_history_.data();
-    auto* next = pair_next_.data();
+    const auto h = pair_history_.read();
+    const auto next = pair_next_.write();
     PackedPairLoad* load = pair_loads_.data();
     PairBatchSummary* summary = chunk_summary_.data();
     const auto me = std::size_t(omp_get_thread_num());
@@ -911,7 +915,7 @@ class Simulation {
       const double reach = pair_ri_[k] + pair_rj_[k];
       const double dist2 = dx * dx + dy * dy;
       if (dist2 < reach * reach && dist2 > 0)
-        add(PairModel::stored_energy(pair_coeff_, pair_history_[k], reach - std::sqrt(dist2),
+        add(PairModel::stored_energy(pair_coeff_, pair_history_.get(k), reach - std::sqrt(dist2),
                                      pair_r_eff_[k]));
     }
     visit_touching_sides(
@@ -935,7 +939,8 @@ class Simulation {
   std::vector<PairIndex> old_pairs_;
   std::vector<std::uint32_t> identity_;
   HistoryCarryScratch carry_scratch_;
-  std::vector<typename PairModel::History> pair_history_, pair_next_;
+  PairHistory<PairModel> pair_history_, pair_next_;
+  std::vector<std::uint32_t> carry_source_;             // scratch of rebuild: carry_sources
   PairLoadBuffer pair_loads_;                           // per pair
   std::vector<double> pair_ri_, pair_rj_, pair_r_eff_;  // per pair: PairRadii
   PairAdjacency adjacency_;                             // which pairs each particle gathers

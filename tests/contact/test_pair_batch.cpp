@@ -98,16 +98,21 @@ void check_against_composition() {
   const PaperModel::Params paper = random_params();
   const auto prm = narrowed<Model, typename Model::Params>(paper);
   const double dt = uniform(1e-6, 1e-3);
-  std::vector<typename Model::History> h(n_pairs), next(n_pairs);
+  PairHistory<Model> history(n_pairs), next_history(n_pairs);
+  std::vector<typename Model::History> h(n_pairs);
   for (std::size_t k = 0; k < n_pairs; ++k) {
     const double reach = s.radius[s.pairs[k].i] + s.radius[s.pairs[k].j];
     h[k] =
         narrowed<Model, typename Model::History>(random_history(paper, uniform(1e-4, 0.2) * reach));
+    history.set(k, h[k]);
+    RC_ASSERT(history.get(k).normal.max_overlap == h[k].normal.max_overlap);
   }
   std::vector<PackedPairLoad> load(n_pairs, {-1.0, -1.0, -1.0, -1.0});
   const PairBatchSummary got =
-      evaluate_pairs<Model>(Model::prepare(prm), dt, s.view(), s.radii(), s.pairs.data(), h.data(),
-                            next.data(), load.data(), 0, n_pairs);
+      evaluate_pairs<Model>(Model::prepare(prm), dt, s.view(), s.radii(), s.pairs.data(),
+                            history.read(), next_history.write(), load.data(), 0, n_pairs);
+  std::vector<typename Model::History> next(n_pairs);
+  for (std::size_t k = 0; k < n_pairs; ++k) next[k] = next_history.get(k);
   Dissipation want;
   double loss_tol = 0;
   std::size_t contacts = 0;
@@ -202,10 +207,11 @@ TEST(PairBatch, EvaluatesOnlyItsRange) {
   }
   s.pairs = {{0, 1}, {1, 2}, {2, 3}};
   const auto c = PaperModel::prepare({{1e3, 2}, {1e3, 0.5}, {10, 0.1, 1, 0}});
-  std::vector<PaperModel::History> h(3), next(3, {{7}, {7}, {7}});
+  PairHistory<PaperModel> h(3), next(3);
+  for (std::size_t k = 0; k < 3; ++k) next.set(k, {{7}, {7}, {7}});
   std::vector<PackedPairLoad> load(3, {7.0, 7.0, 7.0, 7.0});
   const auto sum = evaluate_pairs<PaperModel>(c, 1e-4, s.view(), s.radii(), s.pairs.data(),
-                                              h.data(), next.data(), load.data(), 1, 2);
+                                              h.read(), next.write(), load.data(), 1, 2);
   EXPECT_EQ(sum.contacts, 1u);
   EXPECT_NEAR(load[1].fx, -1e3 * 0.1, 1e-12);  // K1 overlap, pushing i = 1 towards -x
   for (std::size_t k : {0, 2}) {
@@ -214,19 +220,22 @@ TEST(PairBatch, EvaluatesOnlyItsRange) {
     EXPECT_EQ(load[k].torque_i, 7.0) << k;
     EXPECT_EQ(load[k].torque_j, 7.0) << k;
   }
-  EXPECT_EQ(next[0].normal.max_overlap, 7.0);
-  EXPECT_EQ(next[2].normal.max_overlap, 7.0);
-  EXPECT_NEAR(next[1].normal.max_overlap, 0.1, 1e-15);
+  for (std::size_t k : {0, 2}) {
+    EXPECT_EQ(next.get(k).normal.max_overlap, 7.0) << k;
+    EXPECT_EQ(next.get(k).tangential.force, 7.0) << k;
+    EXPECT_EQ(next.get(k).rolling.moment, 7.0) << k;
+  }
+  EXPECT_NEAR(next.get(1).normal.max_overlap, 0.1, 1e-15);
 }
 
 // Coincident centres in contact are counted, not hidden.
 TEST(PairBatch, CountsCoincidentCentres) {
   Scene s{{1, 1}, {2, 2}, {0, 0}, {0, 0}, {0, 0}, {0.5, 0.5}, {{0, 1}}, {}, {}, {}, {}};
   const auto c = NoRollingModel::prepare({{1e3, 2}, {1e3, 0.5}, {}});
-  std::vector<NoRollingModel::History> h(1), next(1);
+  PairHistory<NoRollingModel> h(1), next(1);
   PackedPairLoad load{};
   const auto sum = evaluate_pairs<NoRollingModel>(c, 1e-4, s.view(), s.radii(), s.pairs.data(),
-                                                  h.data(), next.data(), &load, 0, 1);
+                                                  h.read(), next.write(), &load, 0, 1);
   EXPECT_EQ(sum.coincident, 1u);
   EXPECT_EQ(sum.contacts, 1u);
 }
@@ -299,6 +308,35 @@ TEST(PairBatch, AdjacencyRowsHoldTheSidesInPairOrderAndThePads) {
   EXPECT_EQ(one, (std::vector<std::uint32_t>{0, jp, jp, jp, 5, 6, ip, ip}));
   const std::vector<std::uint32_t> six(adj.slots.begin() + 6 * row, adj.slots.end());
   EXPECT_EQ(six, (std::vector<std::uint32_t>{jp, jp, jp, jp, ip, ip, ip, ip}));
+}
+
+// The columns hold what set put in, resize keeps the old slots and zeroes the new ones, and
+// carry_from takes each slot from its source (a fresh history for no_old_pair).
+TEST(PairBatch, HistoryColumnsKeepCarryAndFreshen) {
+  PairHistory<PaperModel> old(3);
+  for (std::size_t k = 0; k < 3; ++k) old.set(k, {{1.0 + k}, {-2.0 - k}, {3.0 + k}});
+  old.resize(4);
+  EXPECT_EQ(old.get(1).tangential.force, -3.0);
+  EXPECT_EQ(old.get(3).normal.max_overlap, 0.0);
+  EXPECT_EQ(old.get(3).rolling.moment, 0.0);
+  PairHistory<PaperModel> carried;
+  const std::vector<std::uint32_t> source = {2, no_old_pair, 0};
+  carried.carry_from(old, source);
+  ASSERT_EQ(carried.size(), 3u);
+  EXPECT_EQ(carried.get(0).normal.max_overlap, 3.0);
+  EXPECT_EQ(carried.get(0).tangential.force, -4.0);
+  EXPECT_EQ(carried.get(0).rolling.moment, 5.0);
+  EXPECT_EQ(carried.get(1).normal.max_overlap, 0.0);
+  EXPECT_EQ(carried.get(1).tangential.force, 0.0);
+  EXPECT_EQ(carried.get(1).rolling.moment, 0.0);
+  EXPECT_EQ(carried.get(2).rolling.moment, 3.0);
+  PairHistory<FrictionlessModel> normal_only(2);  // no tangential or rolling column
+  FrictionlessModel::History h{};
+  h.normal.max_overlap = 0.5;
+  normal_only.set(1, h);
+  EXPECT_EQ(normal_only.get(1).normal.max_overlap, 0.5);
+  EXPECT_EQ(normal_only.read().tangential, nullptr);
+  EXPECT_EQ(normal_only.read().rolling, nullptr);
 }
 
 TEST(PairBatch, AdjacencyRefusesAnUnsortedList) {

@@ -29,11 +29,11 @@ int main() {
   const vdem::PairIndex pair{0, 1};
   std::vector<double> ri, rj, r_eff;
   vdem::pair_radii(radius, &pair, 1, ri, rj, r_eff);
-  Model::History h{}, next{};
+  vdem::PairHistory<Model> h(1), next(1);
   vdem::PackedPairLoad load{};
   const auto sum = vdem::evaluate_pairs<Model>(Model::prepare(p), 1e-3, {xv.data(), zero},
-                                               {ri.data(), rj.data(), r_eff.data()}, &pair, &h,
-                                               &next, &load, 0, 1);
+                                               {ri.data(), rj.data(), r_eff.data()}, &pair,
+                                               h.read(), next.write(), &load, 0, 1);
   std::printf("vdem consumer: pair kernel force %.6f, %zu contact\n", load.fx, sum.contacts);
   return sum.contacts == 1 && std::abs(load.fx - expected) < 1e-9 ? 0 : 2;
 }
