@@ -268,12 +268,27 @@ load_pair_block(const PairParticles& p, const PairIndex* __restrict pairs, std::
   }
 }
 
+// What the first loop of evaluate_pair_block hands to the second, per pair of the block.
+struct alignas(64) PairBlockContact {
+  double nx[pair_block], ny[pair_block];  // [-] unit normal from j to i
+  double overlap[pair_block];             // [L] R_i + R_j - |d|
+  double fn[pair_block];                  // [F] normal force (unmasked)
+  std::uint64_t touch[pair_block];        // all ones if the pair touches, else 0
+};
+
+// The laws on a block, in two vector loops: the geometry and the normal law, then the tangential
+// and rolling laws and the loads. As one loop its body (~210 AVX2 instructions per four pairs,
+// a sqrt and two divisions on its critical path) did not fit the out-of-order window twice and
+// spilled 55 values; split, each loop's iterations overlap. The kernel harness measured 0.888 of
+// the one-loop time, bitwise the same results (docs/performance.md): every value is the same
+// expression, only stored and reloaded between the loops.
 template <class Model>
 inline void evaluate_pair_block(const typename Model::Coefficients& c, double dt,
                                 const PairBlock& __restrict b, const PairRadii& r, std::size_t n,
                                 const typename PairHistory<Model>::Read& h,
                                 const typename PairHistory<Model>::Write& next,
-                                PairBlockLoads& __restrict load, PairBatchSummary& sum) noexcept {
+                                PairBlockContact& __restrict g, PairBlockLoads& __restrict load,
+                                PairBatchSummary& sum) noexcept {
   const double* __restrict h_normal = h.normal;
   const double* __restrict h_tangential = h.tangential;
   const double* __restrict h_rolling = h.rolling;
@@ -289,8 +304,7 @@ inline void evaluate_pair_block(const typename Model::Coefficients& c, double dt
   const double* __restrict preff = r.r_eff;
   double loss_n = 0, loss_s = 0, loss_r = 0, worst = 0;
   std::size_t contacts = 0, coincident = 0;
-  VDEM_PRAGMA(omp simd reduction(+ : loss_n, loss_s, loss_r, contacts, coincident)
-                  reduction(max : worst))
+  VDEM_PRAGMA(omp simd reduction(+ : loss_n, contacts, coincident) reduction(max : worst))
   for (std::size_t m = 0; m < n; ++m) {
     const double ri = pri[m], rj = prj[m];
     const double dx = b.dx[m], dy = b.dy[m];
@@ -299,34 +313,44 @@ inline void evaluate_pair_block(const typename Model::Coefficients& c, double dt
     const bool touch = !(dist2 >= reach * reach);  // NaN positions count as touching: caught
     const double dist = std::sqrt(dist2);
     const double inv = 1.0 / dist;
-    const double nx = dx * inv, ny = dy * inv;
     const double overlap = reach - dist;
-    typename Model::History old;
-    old.normal.max_overlap = h_normal[m];
-    if constexpr (Model::has_tangential) old.tangential.force = h_tangential[m];
-    if constexpr (Model::has_rolling) old.rolling.moment = h_rolling[m];
-    const auto nr = Model::NormalLaw::evaluate(c.normal, old.normal, overlap);
-    const double fn = nr.force;
-    double fs = 0, ti = 0, tj = 0, s_loss = 0, s_release = 0, r_loss = 0, r_release = 0;
+    const auto nr = Model::NormalLaw::evaluate(c.normal, {h_normal[m]}, overlap);
     next_normal[m] = touch ? nr.next.max_overlap : 0.0;
+    g.nx[m] = dx * inv;
+    g.ny[m] = dy * inv;
+    g.overlap[m] = overlap;
+    g.fn[m] = nr.force;
+    g.touch[m] = touch ? ~std::uint64_t{0} : 0;
+    loss_n += touch ? nr.dissipated : 0.0;
+    contacts += touch ? 1 : 0;
+    coincident += (touch & (dist2 == 0)) ? 1 : 0;
+    worst = branchless::max(worst, touch ? overlap / branchless::min(ri, rj) : 0.0);
+  }
+  VDEM_PRAGMA(omp simd reduction(+ : loss_s, loss_r))
+  for (std::size_t m = 0; m < n; ++m) {
+    const bool touch = g.touch[m] != 0;
+    const double nx = g.nx[m], ny = g.ny[m], fn = g.fn[m];
+    double fs = 0, ti = 0, tj = 0, s_loss = 0, s_release = 0, r_loss = 0, r_release = 0;
     if constexpr (Model::has_tangential) {
-      const double ai = ri - 0.5 * overlap, aj = rj - 0.5 * overlap;
+      const typename Model::TangentialLaw::State old{h_tangential[m]};
+      const double overlap = g.overlap[m];
+      const double ai = pri[m] - 0.5 * overlap, aj = prj[m] - 0.5 * overlap;
       const double vt = b.dvx[m] * -ny + b.dvy[m] * nx - (ai * b.wi[m] + aj * b.wj[m]);
-      const auto tr = Model::TangentialLaw::evaluate(c.tangential, old.tangential, vt, fn, dt);
+      const auto tr = Model::TangentialLaw::evaluate(c.tangential, old, vt, fn, dt);
       fs = tr.force;
       next_tangential[m] = touch ? tr.next.force : 0.0;
       s_loss = tr.dissipated;
-      s_release = Model::TangentialLaw::stored_energy(c.tangential, old.tangential);
+      s_release = Model::TangentialLaw::stored_energy(c.tangential, old);
       ti = -ai * fs;
       tj = -aj * fs;
     }
     if constexpr (Model::has_rolling) {
+      const typename Model::RollingLaw::State old{h_rolling[m]};
       const double r_eff = preff[m];
-      const auto rr =
-          Model::RollingLaw::evaluate(c.rolling, old.rolling, b.wi[m] - b.wj[m], fn, r_eff, dt);
+      const auto rr = Model::RollingLaw::evaluate(c.rolling, old, b.wi[m] - b.wj[m], fn, r_eff, dt);
       next_rolling[m] = touch ? rr.next.moment : 0.0;
       r_loss = rr.dissipated;
-      r_release = Model::RollingLaw::stored_energy(c.rolling, old.rolling, r_eff);
+      r_release = Model::RollingLaw::stored_energy(c.rolling, old, r_eff);
       ti += rr.torque;
       tj -= rr.torque;
     }
@@ -334,12 +358,8 @@ inline void evaluate_pair_block(const typename Model::Coefficients& c, double dt
     lfy[m] = branchless::keep_if(touch, fn * ny + fs * nx);
     lti[m] = branchless::keep_if(touch, ti);
     ltj[m] = branchless::keep_if(touch, tj);
-    loss_n += touch ? nr.dissipated : 0.0;
     loss_s += touch ? s_loss : s_release;
     loss_r += touch ? r_loss : r_release;
-    contacts += touch ? 1 : 0;
-    coincident += (touch & (dist2 == 0)) ? 1 : 0;
-    worst = branchless::max(worst, touch ? overlap / branchless::min(ri, rj) : 0.0);
   }
   sum.dissipated += Dissipation{loss_n, loss_s, loss_r};
   sum.contacts += contacts;
@@ -394,6 +414,7 @@ template <class Model>
   auto at = [](auto* p, std::size_t k) { return p ? p + k : p; };
   PairBatchSummary sum;
   detail::PairBlock block;
+  detail::PairBlockContact block_contact;
   detail::PairBlockLoads block_loads;
   for (std::size_t base = begin; base < end; base += detail::pair_block) {
     const std::size_t n = std::min(detail::pair_block, end - base);
@@ -403,7 +424,8 @@ template <class Model>
                                                at(h.rolling, base)};
     const typename PairHistory<Model>::Write nb{at(next.normal, base), at(next.tangential, base),
                                                 at(next.rolling, base)};
-    detail::evaluate_pair_block<Model>(c, dt, block, rb, n, hb, nb, block_loads, sum);
+    detail::evaluate_pair_block<Model>(c, dt, block, rb, n, hb, nb, block_contact, block_loads,
+                                       sum);
     detail::store_pair_loads(block_loads, n, load + base);
   }
   return sum;

@@ -3,7 +3,8 @@
 # no test saw it. Disassembles BINARY and checks every function holding the law loop of a model
 # (an out-of-line detail::evaluate_pair_block, or an evaluate_pairs it was inlined into: the
 # functions of either name that take a square root): each must take them packed (sqrtpd or
-# vsqrtpd, any vector width; the scalar loop takes them with sqrtsd), one per pair.
+# vsqrtpd, any vector width; the scalar loop takes them with sqrtsd), one per pair, and hold
+# the packed multiplies of the second loop.
 # Run as: cmake -DOBJDUMP=<objdump> -DBINARY=<test_pair_batch> -P check_vectorised.cmake
 execute_process(COMMAND ${OBJDUMP} -d --no-show-raw-insn -C ${BINARY}
                 OUTPUT_VARIABLE asm RESULT_VARIABLE rc)
@@ -19,9 +20,14 @@ foreach(f IN LISTS functions)
   if(head MATCHES "<vdem::PairBatchSummary vdem::evaluate_pairs<|<void vdem::detail::evaluate_pair_block<"
      AND f MATCHES "sqrt")
     math(EXPR found "${found} + 1")
-    if(NOT f MATCHES "sqrtpd[ \t]")
+    # The second loop (sliding and rolling laws, loads) takes no square root: it must have
+    # packed multiplies too. The first loop alone has ~10 (geometry, normal law); with both
+    # loops vectorised the functions measured had 31 (NoRollingModel) and 45 (PaperModel).
+    string(REGEX MATCHALL "\tv(mul|fn?m(add|sub)[0-9]+)pd[ \t]" packed_mul "${f}")
+    list(LENGTH packed_mul n_packed_mul)
+    if(NOT f MATCHES "sqrtpd[ \t]" OR n_packed_mul LESS 20)
       string(STRIP "${head}" head)
-      list(APPEND scalar "${head}")
+      list(APPEND scalar "${head} (${n_packed_mul} packed multiplies)")
     endif()
   endif()
 endforeach()
@@ -30,6 +36,6 @@ if(found EQUAL 0)
 endif()
 if(scalar)
   string(REPLACE ";" "\n  " scalar "${scalar}")
-  message(FATAL_ERROR "pair kernel not vectorised (square roots not packed) in:\n  ${scalar}")
+  message(FATAL_ERROR "pair kernel not vectorised (square roots or the laws' multiplies not packed) in:\n  ${scalar}")
 endif()
-message(STATUS "all ${found} functions holding the pair kernel's law loop take packed square roots")
+message(STATUS "all ${found} functions holding the pair kernel's law loops take packed square roots and multiplies")
