@@ -16,7 +16,9 @@
 // Slots (PackedPairLoad, one 32-byte record per pair): force on i (x, y), torque on i, torque on j;
 // j receives minus the force. A pair that does not touch writes zeros and a fresh history, and
 // books the energy its springs held as dissipated (its history is lost; Simulation::release does
-// the same for walls and the punch).
+// the same for walls and the punch). It needs no code of its own: with its normal force, sliding
+// and rolling rates masked to zero, each spring's cap is zero and the capped update releases it
+// whole, its loss (m^2 / 2k, the stored energy) the same bits as stored_energy gives.
 #pragma once
 
 #include <algorithm>
@@ -319,7 +321,7 @@ inline void evaluate_pair_block(const typename Model::Coefficients& c, double dt
     g.nx[m] = dx * inv;
     g.ny[m] = dy * inv;
     g.overlap[m] = overlap;
-    g.fn[m] = nr.force;
+    g.fn[m] = branchless::keep_if(touch, nr.force);  // 0 for a pair that does not touch
     g.touch[m] = touch ? ~std::uint64_t{0} : 0;
     loss_n += touch ? nr.dissipated : 0.0;
     contacts += touch ? 1 : 0;
@@ -330,27 +332,27 @@ inline void evaluate_pair_block(const typename Model::Coefficients& c, double dt
   for (std::size_t m = 0; m < n; ++m) {
     const bool touch = g.touch[m] != 0;
     const double nx = g.nx[m], ny = g.ny[m], fn = g.fn[m];
-    double fs = 0, ti = 0, tj = 0, s_loss = 0, s_release = 0, r_loss = 0, r_release = 0;
+    double fs = 0, ti = 0, tj = 0, s_loss = 0, r_loss = 0;
     if constexpr (Model::has_tangential) {
       const typename Model::TangentialLaw::State old{h_tangential[m]};
       const double overlap = g.overlap[m];
       const double ai = pri[m] - 0.5 * overlap, aj = prj[m] - 0.5 * overlap;
-      const double vt = b.dvx[m] * -ny + b.dvy[m] * nx - (ai * b.wi[m] + aj * b.wj[m]);
+      const double vt = branchless::keep_if(
+          touch, b.dvx[m] * -ny + b.dvy[m] * nx - (ai * b.wi[m] + aj * b.wj[m]));
       const auto tr = Model::TangentialLaw::evaluate(c.tangential, old, vt, fn, dt);
       fs = tr.force;
       next_tangential[m] = touch ? tr.next.force : 0.0;
       s_loss = tr.dissipated;
-      s_release = Model::TangentialLaw::stored_energy(c.tangential, old);
       ti = -ai * fs;
       tj = -aj * fs;
     }
     if constexpr (Model::has_rolling) {
       const typename Model::RollingLaw::State old{h_rolling[m]};
       const double r_eff = preff[m];
-      const auto rr = Model::RollingLaw::evaluate(c.rolling, old, b.wi[m] - b.wj[m], fn, r_eff, dt);
+      const double w_rel = branchless::keep_if(touch, b.wi[m] - b.wj[m]);
+      const auto rr = Model::RollingLaw::evaluate(c.rolling, old, w_rel, fn, r_eff, dt);
       next_rolling[m] = touch ? rr.next.moment : 0.0;
       r_loss = rr.dissipated;
-      r_release = Model::RollingLaw::stored_energy(c.rolling, old, r_eff);
       ti += rr.torque;
       tj -= rr.torque;
     }
@@ -358,8 +360,8 @@ inline void evaluate_pair_block(const typename Model::Coefficients& c, double dt
     lfy[m] = branchless::keep_if(touch, fn * ny + fs * nx);
     lti[m] = branchless::keep_if(touch, ti);
     ltj[m] = branchless::keep_if(touch, tj);
-    loss_s += touch ? s_loss : s_release;
-    loss_r += touch ? r_loss : r_release;
+    loss_s += s_loss;
+    loss_r += r_loss;
   }
   sum.dissipated += Dissipation{loss_n, loss_s, loss_r};
   sum.contacts += contacts;

@@ -75,7 +75,9 @@ struct RollingSpring {
 
   [[nodiscard]] static constexpr double stored_energy(const Coefficients& k, State s,
                                                       double r_eff) noexcept {
-    return 0.5 * k.lever(r_eff) * s.moment * s.moment * k.inv_k_rolling;
+    // Written as evaluate's loss of a spring released through a zero cap, L (m^2 / 2) / K^m, so
+    // that the pair kernel books a lost contact's energy with the same bits (pair_batch.hpp).
+    return k.lever(r_eff) * (0.5 * s.moment * s.moment) * k.inv_k_rolling;
   }
   [[nodiscard]] static constexpr double stored_energy(const Params& p, State s,
                                                       double r_eff) noexcept {
