@@ -30,6 +30,10 @@
 #include <span>
 #include <vector>
 
+#if defined(__AVX__)
+#include <immintrin.h>
+#endif
+
 #include "../kernels/branchless.hpp"
 #include "../kernels/buffers.hpp"
 #include "../kernels/double4.hpp"
@@ -99,6 +103,12 @@ struct alignas(32) PackedPairLoad {
   double torque_i;  // [F L]
   double torque_j;  // [F L]
 };
+
+// How evaluate_pairs writes the load records: `cached` (plain stores), or `streamed`
+// (non-temporal stores, past the caches, where the machine has them): for a list whose step
+// streams more data than the caches hold, the records would be evicted before the gather reads
+// them, and a plain store first reads each line it writes. The same bits either way.
+enum class LoadStores { cached, streamed };
 
 // The loads of a list of n pairs (slot k is pair k), followed by the two records that the
 // gather's unused slots read (PairAdjacency). Adding them changes no sum's bits: x + (-0.0) is x
@@ -377,12 +387,21 @@ inline void evaluate_pair_block(const typename Model::Coefficients& c, double dt
 [[gnu::noinline, gnu::optimize("no-tree-vectorize")]]
 #endif
 inline void
-store_pair_loads(const PairBlockLoads& __restrict l, std::size_t n,
-                 PackedPairLoad* __restrict out) noexcept {
+store_pair_loads(const PairBlockLoads& __restrict l, std::size_t n, PackedPairLoad* __restrict out,
+                 LoadStores stores) noexcept {
   std::size_t m = 0;
 #if VDEM_HAVE_DOUBLE4
   using simd4::Double4, simd4::shuffle;
   static_assert(sizeof(PackedPairLoad) == sizeof(Double4));
+  auto put = [stores](PackedPairLoad* to, Double4 v) {
+#if defined(__AVX__)
+    if (stores == LoadStores::streamed) {  // 32-byte aligned: alignas(PackedPairLoad)
+      _mm256_stream_pd(reinterpret_cast<double*>(to), __m256d(v));
+      return;
+    }
+#endif
+    simd4::store(to, v);
+  };
   for (; m + 4 <= n; m += 4) {
     const Double4 fx = simd4::load(l.fx + m), fy = simd4::load(l.fy + m);
     const Double4 ti = simd4::load(l.ti + m), tj = simd4::load(l.tj + m);
@@ -390,29 +409,30 @@ store_pair_loads(const PairBlockLoads& __restrict l, std::size_t n,
     const Double4 f13 = shuffle<1, 5, 3, 7>(fx, fy);  // fx1 fy1 fx3 fy3
     const Double4 t02 = shuffle<0, 4, 2, 6>(ti, tj);
     const Double4 t13 = shuffle<1, 5, 3, 7>(ti, tj);
-    simd4::store(out + m, shuffle<0, 1, 4, 5>(f02, t02));
-    simd4::store(out + m + 1, shuffle<0, 1, 4, 5>(f13, t13));
-    simd4::store(out + m + 2, shuffle<2, 3, 6, 7>(f02, t02));
-    simd4::store(out + m + 3, shuffle<2, 3, 6, 7>(f13, t13));
+    put(out + m, shuffle<0, 1, 4, 5>(f02, t02));
+    put(out + m + 1, shuffle<0, 1, 4, 5>(f13, t13));
+    put(out + m + 2, shuffle<2, 3, 6, 7>(f02, t02));
+    put(out + m + 3, shuffle<2, 3, 6, 7>(f13, t13));
   }
+#else
+  (void)stores;
 #endif
   for (; m < n; ++m) out[m] = {l.fx[m], l.fy[m], l.ti[m], l.tj[m]};
 }
 
 }  // namespace detail
 
-// Evaluate pairs[begin, end): loads into slot k of `load`, the step's histories into next[k].
+// Evaluate pairs[begin, end): loads into slot k of `load` (written as `stores` says), the step's
+// histories into next[k].
 // Pure in the history (h is read, next written); a contact with coincident centres writes
 // non-finite loads and is counted in `coincident` for the caller to report. The result depends on
 // begin and end only through the blocks of detail::pair_block pairs summed in order.
 template <class Model>
-[[nodiscard]] inline PairBatchSummary evaluate_pairs(const typename Model::Coefficients& c,
-                                                     double dt, const PairParticles& p,
-                                                     const PairRadii& r, const PairIndex* pairs,
-                                                     const typename PairHistory<Model>::Read& h,
-                                                     const typename PairHistory<Model>::Write& next,
-                                                     PackedPairLoad* load, std::size_t begin,
-                                                     std::size_t end) noexcept {
+[[nodiscard]] inline PairBatchSummary evaluate_pairs(
+    const typename Model::Coefficients& c, double dt, const PairParticles& p, const PairRadii& r,
+    const PairIndex* pairs, const typename PairHistory<Model>::Read& h,
+    const typename PairHistory<Model>::Write& next, PackedPairLoad* load, std::size_t begin,
+    std::size_t end, LoadStores stores = LoadStores::cached) noexcept {
   auto at = [](auto* p, std::size_t k) { return p ? p + k : p; };
   PairBatchSummary sum;
   detail::PairBlock block;
@@ -428,8 +448,11 @@ template <class Model>
                                                 at(next.rolling, base)};
     detail::evaluate_pair_block<Model>(c, dt, block, rb, n, hb, nb, block_contact, block_loads,
                                        sum);
-    detail::store_pair_loads(block_loads, n, load + base);
+    detail::store_pair_loads(block_loads, n, load + base, stores);
   }
+#if defined(__AVX__)
+  if (stores == LoadStores::streamed) _mm_sfence();  // the records visible to any thread next
+#endif
   return sum;
 }
 

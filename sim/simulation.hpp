@@ -396,6 +396,12 @@ class Simulation {
  private:
   static constexpr std::size_t chunk = 1024;  // fixed reduction blocks: thread-count independent
   static constexpr std::size_t gather_block = 256;  // particles per gather work item
+  // Lists longer than this write their load records past the caches (LoadStores::streamed): a
+  // step of such a list streams ~200 B per pair, more than the 32 MB last-level cache of the
+  // machine measured, and the records were evicted before the gather read them.
+  // BM_StepScaling, 4 alternating rounds: 1e5 disks 68.6 -> 60.0 ns, 1e6 73.4 -> 66.0
+  // (docs/performance.md).
+  static constexpr std::size_t stream_loads_above = std::size_t{1} << 17;
   static constexpr std::int64_t punch_tag = -1000;
 
  public:
@@ -467,6 +473,7 @@ class Simulation {
     resize_reusing(old_pairs_, pairs.size());
     std::copy(pairs.begin(), pairs.end(), old_pairs_.begin());
     pair_loads_.resize(pairs.size());
+    load_stores_ = pairs.size() > stream_loads_above ? LoadStores::streamed : LoadStores::cached;
     pair_radii(p_.radius.data(), pairs.data(), pairs.size(), pair_ri_, pair_rj_, pair_r_eff_);
     const std::size_t n = p_.size();
     if (!adjacency_.build(pairs.data(), pairs.size(), n))
@@ -609,7 +616,7 @@ class Simulation {
     }
     for (std::size_t ch; (ch = pair_runs_.next(me)) != StealingRuns::none;)
       summary[ch] = evaluate_pairs<PairModel>(coeff, dt, view, radii, pp, h, next, load, ch * chunk,
-                                              std::min(np, (ch + 1) * chunk));
+                                              std::min(np, (ch + 1) * chunk), load_stores_);
     barrier_.arrive_and_wait(std::size_t(omp_get_num_threads()));
   }
 
@@ -941,6 +948,7 @@ class Simulation {
   HistoryCarryScratch carry_scratch_;
   PairHistory<PairModel> pair_history_, pair_next_;
   std::vector<std::uint32_t> carry_source_;             // scratch of rebuild: carry_sources
+  LoadStores load_stores_ = LoadStores::cached;         // of the current list
   PairLoadBuffer pair_loads_;                           // per pair
   std::vector<double> pair_ri_, pair_rj_, pair_r_eff_;  // per pair: PairRadii
   PairAdjacency adjacency_;                             // which pairs each particle gathers

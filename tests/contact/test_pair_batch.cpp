@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <memory>
 #include <vector>
@@ -193,6 +194,32 @@ RC_GTEST_PROP(PairBatch, BlockCopyIsThePlainDifferenceBitwise, ()) {
     RC_ASSERT(b->wi[m] == s.omega[i]);
     RC_ASSERT(b->wj[m] == s.omega[j]);
   }
+}
+
+// Streamed (non-temporal) load stores write the same records as plain ones, and the same
+// histories and sums: only the way the stores reach memory differs.
+RC_GTEST_PROP(PairBatch, StreamedLoadStoresWriteTheSameBits, ()) {
+  const std::size_t n = *rc::gen::inRange<std::size_t>(1, 3 * detail::pair_block + 7);
+  const Scene s = random_scene(n);
+  const PaperModel::Params prm = random_params();
+  PairHistory<PaperModel> h(n), next_a(n), next_b(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const double reach = s.radius[s.pairs[k].i] + s.radius[s.pairs[k].j];
+    h.set(k, random_history(prm, uniform(1e-4, 0.2) * reach));
+  }
+  std::vector<PackedPairLoad> a(n), b(n);
+  const auto c = PaperModel::prepare(prm);
+  const auto sa = evaluate_pairs<PaperModel>(c, 1e-4, s.view(), s.radii(), s.pairs.data(), h.read(),
+                                             next_a.write(), a.data(), 0, n, LoadStores::cached);
+  const auto sb = evaluate_pairs<PaperModel>(c, 1e-4, s.view(), s.radii(), s.pairs.data(), h.read(),
+                                             next_b.write(), b.data(), 0, n, LoadStores::streamed);
+  RC_ASSERT(std::memcmp(a.data(), b.data(), n * sizeof(PackedPairLoad)) == 0);
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto x = next_a.get(k), y = next_b.get(k);
+    RC_ASSERT(std::memcmp(&x, &y, sizeof x) == 0);
+  }
+  RC_ASSERT(sa.dissipated.total() == sb.dissipated.total());
+  RC_ASSERT(sa.contacts == sb.contacts);
 }
 
 TEST(PairBatch, EvaluatesOnlyItsRange) {
