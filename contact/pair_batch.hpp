@@ -284,16 +284,17 @@ load_pair_block(const PairParticles& p, const PairIndex* __restrict pairs, std::
 struct alignas(64) PairBlockContact {
   double nx[pair_block], ny[pair_block];  // [-] unit normal from j to i
   double overlap[pair_block];             // [L] R_i + R_j - |d|
-  double fn[pair_block];                  // [F] normal force (unmasked)
+  double fn[pair_block];                  // [F] normal force, 0 where the pair does not touch
   std::uint64_t touch[pair_block];        // all ones if the pair touches, else 0
 };
 
 // The laws on a block, in two vector loops: the geometry and the normal law, then the tangential
-// and rolling laws and the loads. As one loop its body (~210 AVX2 instructions per four pairs,
-// a sqrt and two divisions on its critical path) did not fit the out-of-order window twice and
-// spilled 55 values; split, each loop's iterations overlap. The kernel harness measured 0.888 of
-// the one-loop time, bitwise the same results (docs/performance.md): every value is the same
-// expression, only stored and reloaded between the loops.
+// and rolling laws and the loads. As one loop its body was ~210 AVX2 instructions per four pairs
+// with 55 stack references (spills) and a sqrt and two divisions on its critical path; split,
+// the first has none and the second few (my reading: each now fits the registers and the
+// out-of-order window). The kernel harness measured 0.888 of the one-loop time, bitwise the same
+// results (docs/performance.md): every value is the same expression, only stored and reloaded
+// between the loops.
 template <class Model>
 inline void evaluate_pair_block(const typename Model::Coefficients& c, double dt,
                                 const PairBlock& __restrict b, const PairRadii& r, std::size_t n,
