@@ -2,7 +2,9 @@
 # vdem against LAMMPS (GRANULAR) on the same settled 7503-disk bed under the flat punch, the same
 # number of steps, the same cores. Prints ns per particle-step of each (median of --repeats runs,
 # the two codes alternating so load changes hit both) and the ratio LAMMPS / vdem, with the date
-# and machine. The LAMMPS deck (bench/lammps/in.punch) lists every difference of model.
+# and machine, and the ratio of each LAMMPS run to the vdem run just before it (a pair shares more
+# of a drifting host's speed than two medians do). The LAMMPS deck (bench/lammps/in.punch) lists
+# every difference of model.
 #
 # Two measures per run:
 #   loop  = the code's own time-loop wall time (vdem: "... steps in T s"; LAMMPS: "Loop time of T")
@@ -206,6 +208,10 @@ done
 median() { printf '%s\n' "$@" | sort -g | awk '{a[NR] = $1} END {print (NR % 2) ? a[(NR + 1) / 2] : (a[NR / 2] + a[NR / 2 + 1]) / 2}'; }
 ratio() { awk -v a="$1" -v b="$2" 'BEGIN {printf "%.2f", a / b}'; }
 vl="$(median "${vdem_loop[@]}")" vc="$(median "${vdem_cpu[@]}")"
+# Each LAMMPS run against the vdem run just before it: on a host whose speed drifts from minute
+# to minute, a pair of neighbouring runs shares more of the drift than two medians do.
+paired=()
+for i in "${!vdem_loop[@]}"; do paired+=("$(ratio "${lmp_loop[$i]}" "${vdem_loop[$i]}")"); done
 ll="$(median "${lmp_loop[@]}")" lc="$(median "${lmp_cpu[@]}")"
 lmp_version="$(sed -n 's/^Large-scale Atomic\/Molecular Massively Parallel Simulator - \(.*\)$/\1/p' <<< "$lmp_help" | head -1)"
 cpu_model="$(sed -n 's/^model name[[:space:]]*: //p' /proc/cpuinfo | head -1)"
@@ -235,4 +241,5 @@ runs (loop, vdem)        ${vdem_loop[*]}
 runs (loop, LAMMPS)      ${lmp_loop[*]}
 runs (cpu, vdem)         ${vdem_cpu[*]}
 runs (cpu, LAMMPS)       ${lmp_cpu[*]}
+ratio per run pair       ${paired[*]} (loop; median $(median "${paired[@]}"))
 EOF
