@@ -5,10 +5,11 @@
 //
 // Why a fused kernel: the composition builds a Disk per side (seven loads), a ContactKinematics
 // with quantities no law reads (m*, the lever vectors) and branches per pair. Here every pair runs
-// the same branch-free arithmetic — min/max/selects only, one sqrt and one reciprocal (plus one
-// division for R* when the model rolls) — so the loop vectorises; a pair that does not touch is
-// computed and then masked. With the contact point in the middle of the overlap the algebra
-// simplifies (SPEC §1, docs/conventions.md): with a_i = R_i - overlap/2, a_j = R_j - overlap/2,
+// the same branch-free arithmetic — min/max/selects only, one sqrt, one reciprocal and one
+// division (the overlap ratio; R* is laid out per pair) — so the loops vectorise; a pair that does
+// not touch is computed and then masked. With the contact point in the middle of the overlap the
+// algebra simplifies (SPEC §1, docs/conventions.md): with a_i = R_i - overlap/2, a_j = R_j -
+// overlap/2,
 //   v_t = (v_i - v_j).t - (a_i omega_i + a_j omega_j),
 //   torque on i = -a_i f_s + couple,   torque on j = -a_j f_s - couple,
 // because r_i x (f_n n + f_s t) = -a_i f_s and r_j x (...) = a_j f_s for unit n.
@@ -176,17 +177,16 @@ class PairHistory {
     if constexpr (Model::has_tangential) tangential_[k] = h.tangential.force;
     if constexpr (Model::has_rolling) rolling_[k] = h.rolling.moment;
   }
-  // Pointers to slot `first` on.
-  [[nodiscard]] Read read(std::size_t first = 0) const noexcept {
-    Read r{normal_.data() + first, nullptr, nullptr};
-    if constexpr (Model::has_tangential) r.tangential = tangential_.data() + first;
-    if constexpr (Model::has_rolling) r.rolling = rolling_.data() + first;
+  [[nodiscard]] Read read() const noexcept {
+    Read r{normal_.data(), nullptr, nullptr};
+    if constexpr (Model::has_tangential) r.tangential = tangential_.data();
+    if constexpr (Model::has_rolling) r.rolling = rolling_.data();
     return r;
   }
-  [[nodiscard]] Write write(std::size_t first = 0) noexcept {
-    Write w{normal_.data() + first, nullptr, nullptr};
-    if constexpr (Model::has_tangential) w.tangential = tangential_.data() + first;
-    if constexpr (Model::has_rolling) w.rolling = rolling_.data() + first;
+  [[nodiscard]] Write write() noexcept {
+    Write w{normal_.data(), nullptr, nullptr};
+    if constexpr (Model::has_tangential) w.tangential = tangential_.data();
+    if constexpr (Model::has_rolling) w.rolling = rolling_.data();
     return w;
   }
   // Slot m takes old's slot source[m], or History{} where source[m] is no_old_pair

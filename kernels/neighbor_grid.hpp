@@ -387,6 +387,7 @@ void apply_order(std::span<const std::uint32_t> order, std::vector<T>& data,
 struct HistoryCarryScratch {
   std::vector<std::uint32_t> row_start;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> entries;  // (other particle, old pair)
+  std::vector<std::uint32_t> source;                             // carry_sources' result
 };
 
 // carry_sources' mark of a new pair that continues no old one.
@@ -396,12 +397,14 @@ inline constexpr std::uint32_t no_old_pair = 0xffffffffu;
 // old pair {old_index_of_new[a], old_index_of_new[b]} in either order; source[m] is its index in
 // old_pairs, else no_old_pair. O(N + pairs): the old pairs are bucketed by their lower old index,
 // and each new pair scans one bucket (a few entries). Old pairs naming a particle >= N are
-// ignored; if an old pair appears twice, the first occurrence wins. source.size() >= new pairs.
-inline void carry_sources(std::span<const PairIndex> old_pairs,
-                          std::span<const PairIndex> new_pairs,
-                          std::span<const std::uint32_t> old_index_of_new, HistoryCarryScratch& s,
-                          std::span<std::uint32_t> source) {
-  assert(source.size() >= new_pairs.size());
+// ignored; if an old pair appears twice, the first occurrence wins. Returns s.source, resized to
+// the new pairs.
+inline std::span<const std::uint32_t> carry_sources(std::span<const PairIndex> old_pairs,
+                                                    std::span<const PairIndex> new_pairs,
+                                                    std::span<const std::uint32_t> old_index_of_new,
+                                                    HistoryCarryScratch& s) {
+  resize_reusing(s.source, new_pairs.size());
+  std::vector<std::uint32_t>& source = s.source;
   const std::size_t n = old_index_of_new.size();
   const std::size_t n_old = old_pairs.size();
   auto& start = s.row_start;
@@ -436,32 +439,23 @@ inline void carry_sources(std::span<const PairIndex> old_pairs,
     }
     source[m] = from;
   }
+  return source;
 }
 
 // Carry per-pair history from an old pair list to a new one (carry_sources): the new pair takes
-// the history of the old pair it continues, else History{}. `source` is scratch (resized).
-template <class History>
-void carry_history(std::span<const PairIndex> old_pairs, std::span<const History> old_history,
-                   std::span<const PairIndex> new_pairs, std::span<History> new_history,
-                   std::span<const std::uint32_t> old_index_of_new, HistoryCarryScratch& s,
-                   std::vector<std::uint32_t>& source) {
-  assert(old_history.size() >= old_pairs.size());
-  assert(new_history.size() >= new_pairs.size());
-  const std::size_t n_old = std::min(old_pairs.size(), old_history.size());
-  const std::size_t n_new = std::min(new_pairs.size(), new_history.size());
-  resize_reusing(source, n_new);
-  carry_sources(old_pairs.first(n_old), new_pairs.first(n_new), old_index_of_new, s, source);
-  for (std::size_t m = 0; m < n_new; ++m)
-    new_history[m] = source[m] == no_old_pair ? History{} : old_history[source[m]];
-}
-
+// the history of the old pair it continues, else History{}.
 template <class History>
 void carry_history(std::span<const PairIndex> old_pairs, std::span<const History> old_history,
                    std::span<const PairIndex> new_pairs, std::span<History> new_history,
                    std::span<const std::uint32_t> old_index_of_new, HistoryCarryScratch& s) {
-  std::vector<std::uint32_t> source;
-  carry_history<History>(old_pairs, old_history, new_pairs, new_history, old_index_of_new, s,
-                         source);
+  assert(old_history.size() >= old_pairs.size());
+  assert(new_history.size() >= new_pairs.size());
+  const std::size_t n_old = std::min(old_pairs.size(), old_history.size());
+  const std::size_t n_new = std::min(new_pairs.size(), new_history.size());
+  const auto source =
+      carry_sources(old_pairs.first(n_old), new_pairs.first(n_new), old_index_of_new, s);
+  for (std::size_t m = 0; m < n_new; ++m)
+    new_history[m] = source[m] == no_old_pair ? History{} : old_history[source[m]];
 }
 
 template <class History>

@@ -463,11 +463,10 @@ class Simulation {
     for (std::size_t k = 0; k < identity_.size(); ++k) identity_[k] = std::uint32_t(k);
     // The carried history is written to pair_next_ and swapped in. pair_next_ and the loads need
     // no clearing: every evaluation writes each of their slots.
-    resize_reusing(carry_source_, pairs.size());
-    carry_sources(std::span<const PairIndex>(old_pairs_)
-                      .first(std::min(old_pairs_.size(), pair_history_.size())),
-                  pairs, identity_, carry_scratch_, carry_source_);
-    pair_next_.carry_from(pair_history_, carry_source_);
+    pair_next_.carry_from(
+        pair_history_, carry_sources(std::span<const PairIndex>(old_pairs_)
+                                         .first(std::min(old_pairs_.size(), pair_history_.size())),
+                                     pairs, identity_, carry_scratch_));
     swap(pair_history_, pair_next_);
     pair_next_.resize(pairs.size());
     resize_reusing(old_pairs_, pairs.size());
@@ -947,7 +946,6 @@ class Simulation {
   std::vector<std::uint32_t> identity_;
   HistoryCarryScratch carry_scratch_;
   PairHistory<PairModel> pair_history_, pair_next_;
-  std::vector<std::uint32_t> carry_source_;             // scratch of rebuild: carry_sources
   LoadStores load_stores_ = LoadStores::cached;         // of the current list
   PairLoadBuffer pair_loads_;                           // per pair
   std::vector<double> pair_ri_, pair_rj_, pair_r_eff_;  // per pair: PairRadii
