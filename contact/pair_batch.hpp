@@ -137,8 +137,9 @@ class PairLoadBuffer {
 
 // The contact history of a pair list, one array per state variable: the normal law's largest
 // overlap D, the sliding spring's f_s and the rolling spring's m_c (the last two only in models
-// with those laws). The vector loop loads and stores each as whole vectors; as 24-byte records
-// they cost ~20 shuffles per four pairs, and the kernel ~9 % of its time (docs/performance.md).
+// with those laws). The vector loop loads and stores each as whole vectors. As 24-byte records
+// the loop body was 255 instructions per four pairs (objdump) against 210 as columns, and the
+// kernel took ~10 % more time (docs/performance.md).
 // Slot k is Model::History of pair k, as get/set give it.
 template <class Model>
 class PairHistory {
