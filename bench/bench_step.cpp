@@ -15,13 +15,18 @@
 //   wall_ns_pps       = wall-clock ns per particle-step of the timed loop (always wall time);
 //   contacts, pairs   = touching pairs and Verlet candidate pairs at the end of the run.
 //
-// BM_Step<Model>          one velocity Verlet step (kick, drift, compute_forces, commit, kick),
-//                         1 thread
+// BM_Step<Model>          one velocity Verlet step (kick-drift, compute_forces with the last kick
+//                         in its gather, commit), 1 thread
+// BM_FusedSteps<Model>    54-step batches (vdem run's steps between two observations) as separate
+//                         passes, as BM_Step's steps and as one VelocityVerlet::advance,
+//                         interleaved: ns per particle-step of each and their ratios; fails if
+//                         the three runs' kinematics are not bitwise equal
 // BM_ComputeForces<Model> compute_forces only, same state every call (no rebuild, no commit)
 // BM_StepThreads/T        BM_Step with PaperModel on T threads (wall time); speedup = 1-thread
 //                         wall / T-thread wall of the runs just before it, in the same process
-// BM_TwoCores             the 2-thread step against each core alone and against two independent
-//                         runs at once, interleaved: speed-ups, ceiling, efficiency
+// BM_TwoCores             the 2-thread step (50-step advances, as vdem run) against each core
+//                         alone and against two independent runs at once, interleaved:
+//                         speed-ups, ceiling, efficiency
 // BM_HostCeiling/2        the speed-up two threads can have on this machine now: independent
 //                         multiply-add sweeps, 1 vs 2 threads, L1-resident (`ceiling`) and over
 //                         half the step's data per thread (`stream_ceiling`); `handoff_ns`, one
@@ -144,6 +149,66 @@ void BM_Step(benchmark::State& state, const char* case_file) {
   std::size_t steps = 0;
   const double wall = timed_steps(state, *sim, steps);
   report(state, *sim, wall, steps);
+}
+
+// The simulation seen as a plain MechanicalSystem (no compute_forces_shared): velocity Verlet
+// steps it in separate passes (kick-drift, compute_forces, commit, kick), the baseline of the
+// fused ones.
+template <class Sim>
+struct SeparatePasses {
+  Sim& sim;
+  [[nodiscard]] auto dof_blocks() noexcept { return sim.dof_blocks(); }
+  void compute_forces(double t) { sim.compute_forces(t); }
+  void commit() { sim.commit(); }
+};
+
+// The fused steps against the separate passes, interleaved batch by batch (the host's changes hit
+// all three alike). Each iteration runs `batch` steps in each of three ways, on three copies of
+// the same run, one thread:
+//   passes   separate passes (SeparatePasses): kick-drift, compute_forces, commit, kick;
+//   step     VelocityVerlet::step: the last kick done in the gather;
+//   advance  VelocityVerlet::advance of the batch: each step's last kick and the next kick-drift
+//            in the gather's pass (what vdem run does between two observations).
+// Counters: passes_ns, step_ns, advance_ns per particle-step, and step/passes, advance/passes.
+// The three runs must stay bitwise equal: the benchmark fails if their kinematics differ.
+template <class PM>
+void BM_FusedSteps(benchmark::State& state, const char* case_file) {
+  const auto batch = std::size_t(state.range(0));
+  omp_set_num_threads(1);
+  std::unique_ptr<PunchSim<PM>> runs[3];
+  for (auto& r : runs) r = punch_simulation<PM>(case_file);
+  const double dt = runs[0]->config().dt;
+  vdem::VelocityVerlet stepper;
+  double seconds[3] = {0, 0, 0};
+  std::size_t steps = 0;
+  for (auto _ : state) {
+    auto start = Clock::now();
+    SeparatePasses<PunchSim<PM>> plain{*runs[0]};
+    for (std::size_t k = steps; k < steps + batch; ++k) stepper.step(plain, double(k) * dt, dt);
+    seconds[0] += std::chrono::duration<double>(Clock::now() - start).count();
+    start = Clock::now();
+    for (std::size_t k = steps; k < steps + batch; ++k) stepper.step(*runs[1], double(k) * dt, dt);
+    seconds[1] += std::chrono::duration<double>(Clock::now() - start).count();
+    start = Clock::now();
+    stepper.advance(*runs[2], steps, dt, batch);
+    seconds[2] += std::chrono::duration<double>(Clock::now() - start).count();
+    steps += batch;
+  }
+  const vdem::Particles& a = runs[0]->particles();
+  for (int r = 1; r < 3; ++r) {
+    const vdem::Particles& b = runs[r]->particles();
+    if (a.x != b.x || a.y != b.y || a.vx != b.vx || a.vy != b.vy || a.omega != b.omega ||
+        a.angle != b.angle) {
+      state.SkipWithError("the fused steps' kinematics differ from the separate passes'");
+      return;
+    }
+  }
+  const double per = 1e9 / (double(a.size()) * double(steps));
+  state.counters["passes_ns"] = seconds[0] * per;
+  state.counters["step_ns"] = seconds[1] * per;
+  state.counters["advance_ns"] = seconds[2] * per;
+  state.counters["step_over_passes"] = seconds[1] / seconds[0];
+  state.counters["advance_over_passes"] = seconds[2] / seconds[0];
 }
 
 template <class PM>
@@ -276,12 +341,12 @@ void BM_TwoCores(benchmark::State& state) {
   omp_set_num_threads(1);
   std::unique_ptr<PunchSim<vdem::PaperModel>> runs[3];
   for (auto& r : runs) r = punch_simulation<vdem::PaperModel>("km-50.toml");
-  std::size_t done[3] = {0, 0, 0};  // steps of each run so far
-  auto advance = [&](int k, std::size_t n) {
+  std::size_t done[3] = {0, 0, 0};            // steps of each run so far
+  auto advance = [&](int k, std::size_t n) {  // as vdem run does: one advance of n steps
     auto& sim = *runs[k];
-    const double dt = sim.config().dt;
     vdem::VelocityVerlet stepper;
-    for (std::size_t i = 0; i < n; ++i, ++done[k]) stepper.step(sim, double(done[k]) * dt, dt);
+    stepper.advance(sim, done[k], sim.config().dt, n);
+    done[k] += n;
   };
   double alone[2] = {0, 0}, side[2] = {0, 0}, threaded = 0;  // [s] summed over the iterations
   for (auto _ : state) {
@@ -452,6 +517,17 @@ void register_all() {
   benchmark::RegisterBenchmark("BM_Step<NoRollingModel>/km-0", BM_Step<NoRollingModel>, "km-0.toml")
       ->Unit(benchmark::kMillisecond)
       ->MinTime(1.0);
+  // 54 steps: observe_every = 0.001 s of scenes/paper/base.toml at dt = 1.843e-5 s.
+  benchmark::RegisterBenchmark("BM_FusedSteps<PaperModel>/km-50", BM_FusedSteps<PaperModel>,
+                               "km-50.toml")
+      ->Arg(54)
+      ->Unit(benchmark::kMillisecond)
+      ->MinTime(2.0);
+  benchmark::RegisterBenchmark("BM_FusedSteps<NoRollingModel>/km-0", BM_FusedSteps<NoRollingModel>,
+                               "km-0.toml")
+      ->Arg(54)
+      ->Unit(benchmark::kMillisecond)
+      ->MinTime(2.0);
   benchmark::RegisterBenchmark("BM_ComputeForces<PaperModel>/km-50", BM_ComputeForces<PaperModel>,
                                "km-50.toml")
       ->Unit(benchmark::kMillisecond)

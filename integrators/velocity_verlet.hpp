@@ -29,29 +29,77 @@ struct VelocityVerlet {
 
   template <MechanicalSystem S>
   void step(S& s, double t, double dt) {
+    if constexpr (SharedForceSystem<S>)
+      shared_steps(
+          s, [t](std::size_t) { return t; }, dt, 1, [](std::size_t) noexcept {});
+    else
+      plain_step(s, t, dt);
+  }
+
+  // Steps first, ..., first + n - 1, step k from t = double(k) * dt: bitwise the same as
+  // `step(s, double(k) * dt, dt)` for each k in turn. A SharedForceSystem runs them in one
+  // parallel region, each step's last half-kick and the next step's kick-drift in the pass that
+  // gathers the forces. after_step(k) is called by one thread once step k's evaluation is done
+  // and committed: the system's outputs of the evaluation (e.g. the load on a wall) are there,
+  // but its kinematics are synchronous only when advance returns. after_step must not throw.
+  template <MechanicalSystem S, class AfterStep>
+  void advance(S& s, std::size_t first, double dt, std::size_t n, AfterStep&& after_step) {
     if constexpr (SharedForceSystem<S>) {
-      // The whole step in one parallel region. Each thread kicks and drifts its thread_share of
-      // every block, and the system synchronises before it reads other threads' elements (the
-      // SharedForceSystem contract); the last kick shares the elements as kick_all does. Every
-      // element is updated alone, so the result is the same.
-      const auto& blocks = s.dof_blocks();
-      const std::span<const DofBlock> bs(blocks);
-      auto whole_step = [&] {
-        for (const DofBlock& b : bs) integrators::kick_drift_share(b, 0.5 * dt, dt);
-        if (s.compute_forces_shared(t + dt)) {
-          VDEM_PRAGMA_THREADS(omp single nowait)
-          s.commit();
-          for (const DofBlock& b : bs) integrators::kick(b, 0.5 * dt);
-        }
-      };
-      run_region(integrators::use_threads(bs), whole_step);
-      s.rethrow_shared_failure();
+      shared_steps(
+          s, [first, dt](std::size_t k) { return double(first + k) * dt; }, dt, n,
+          [&after_step, first](std::size_t k) noexcept { after_step(first + k); });
     } else {
-      integrators::kick_drift_all(s, 0.5 * dt, dt);
-      s.compute_forces(t + dt);
-      s.commit();
-      integrators::kick_all(s, 0.5 * dt);
+      for (std::size_t k = first; k < first + n; ++k) {
+        plain_step(s, double(k) * dt, dt);
+        after_step(k);
+      }
     }
+  }
+  template <MechanicalSystem S>
+  void advance(S& s, std::size_t first, double dt, std::size_t n) {
+    advance(s, first, dt, n, [](std::size_t) noexcept {});
+  }
+
+ private:
+  // x, rounded to a double before any use: the compiler may not fuse a caller's double(k) * dt
+  // into the step's t + dt (one fused multiply-add rounds once, two operations twice), so that
+  // the evaluation times are the same bits whatever was inlined where: advance's are step's.
+  [[nodiscard]] static double rounded(double x) noexcept {
+    const volatile double v = x;
+    return v;
+  }
+  template <MechanicalSystem S>
+  static void plain_step(S& s, double t, double dt) {
+    integrators::kick_drift_all(s, 0.5 * dt, dt);
+    s.compute_forces(rounded(t) + dt);
+    s.commit();
+    integrators::kick_all(s, 0.5 * dt);
+  }
+  // n steps in one parallel region, step k (0-based) from start(k). Each thread kicks and
+  // drifts its thread_share of every block, and the system synchronises before it reads other
+  // threads' elements (the SharedForceSystem contract); the system then applies each step's last
+  // kick, and the next step's kick-drift, to the elements it gathers. Every element is updated
+  // alone, so the result is the same as the separate passes'.
+  template <class S, class Start, class AfterStep>
+  static void shared_steps(S& s, Start&& start, double dt, std::size_t n, AfterStep&& after_step) {
+    if (n == 0) return;
+    const auto& blocks = s.dof_blocks();
+    const std::span<const DofBlock> bs(blocks);
+    auto steps = [&] {
+      for (const DofBlock& b : bs) integrators::kick_drift_share(b, 0.5 * dt, dt);
+      for (std::size_t k = 0; k < n; ++k) {
+        const bool more = k + 1 < n;
+        const double next_time = more ? rounded(start(k + 1)) + dt : 0.0;
+        const integrators::RangeKick kick{bs, 0.5 * dt, more, 0.5 * dt, dt, next_time};
+        if (!s.compute_forces_shared(rounded(start(k)) + dt, kick)) return;
+        VDEM_PRAGMA_THREADS(omp single nowait) {
+          s.commit();
+          after_step(k);
+        }
+      }
+    };
+    run_region(integrators::use_threads(bs), steps);
+    s.rethrow_shared_failure();
   }
 };
 

@@ -178,6 +178,22 @@ double max_point_speed(const Particles& p) {
   return m;
 }
 
+// Steps step, ..., step + n - 1 (step k from t = k dt), with after_step(k) after each: in one
+// advance where the stepper has it (velocity Verlet fuses the steps; the kinematics are
+// synchronous only at the end), else one by one.
+template <class Stepper, class Sim, class AfterStep>
+void advance_steps(Stepper& stepper, Sim& sim, std::size_t step, double dt, std::size_t n,
+                   AfterStep&& after_step) {
+  if constexpr (requires { stepper.advance(sim, step, dt, n, after_step); }) {
+    stepper.advance(sim, step, dt, n, after_step);
+  } else {
+    for (std::size_t k = step; k < step + n; ++k) {
+      stepper.step(sim, double(k) * dt, dt);
+      after_step(k);
+    }
+  }
+}
+
 template <class PM, class WM, class Stepper>
 std::string deposit_with(const Scene& s, const RunOptions& o, Particles p,
                          const std::string& path) {
@@ -198,8 +214,9 @@ std::string deposit_with(const Scene& s, const RunOptions& o, Particles p,
   bool settled = false;
   double speed = 0;
   while (step < max_steps) {
-    stepper.step(sim, double(step) * dt, dt);
-    ++step;
+    const std::size_t until = std::min(max_steps, (step / check + 1) * check);
+    advance_steps(stepper, sim, step, dt, until - step, [](std::size_t) noexcept {});
+    step = until;
     if (stop_signal.load())
       throw Error("deposition interrupted by signal " + std::to_string(stop_signal.load()) +
                   ": no packing written");
@@ -481,17 +498,36 @@ RunSummary run_with(const Scene& s, const RunOptions& o, Particles p, const std:
     }
     return again.particles();
   };
+  // The next step at which the loop must see synchronous kinematics: an observation, snapshot,
+  // checkpoint, restart point, test stop or the end. The steps up to it run in one advance
+  // (velocity Verlet fuses them); Gear's kinematics are kept before every step.
+  auto next_stop = [&] {
+    auto next_multiple = [&](std::size_t every) {
+      return every ? (step / every + 1) * every : total;
+    };
+    if (!replayable) return step + 1;
+    std::size_t until = std::min({total, next_multiple(observe), next_multiple(periodic),
+                                  next_multiple(every_checkpoint), next_multiple(restart_every)});
+    if (o.stop_after_step > step) until = std::min(until, std::size_t(o.stop_after_step));
+    if (next_target < targets.size())
+      for (std::size_t k = step + 1; k < until; ++k)
+        if (indentation(double(k) * dt) >= targets[next_target] - 1e-12) return k;
+    return until;
+  };
   try {
     while (step < total) {
       if (!replayable)
         keep_good(sim.particles());
       else if (step == first_step || step % restart_every == 0)
         keep_restart();  // the first, and every restart_every steps
-      stepper.step(sim, double(step) * dt, dt);
-      ++step;
+      // `step` counts the completed steps as they complete: a failure inside the advance leaves
+      // it at the last good one.
+      advance_steps(stepper, sim, step, dt, next_stop() - step, [&](std::size_t k) noexcept {
+        max_load = std::max(max_load, sim.punch_load());
+        step = k + 1;
+      });
       const double t = double(step) * dt;
       const double ind = indentation(t);
-      max_load = std::max(max_load, sim.punch_load());
       if (step % observe == 0 || step == total)
         obs.series(std::int64_t(step), t, sim.punch_load(), ind, sim.ledger());
       bool snap = periodic && step % periodic == 0;

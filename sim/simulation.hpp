@@ -148,67 +148,26 @@ class Simulation {
 
   void compute_forces(double t) {
     run_region(integrators::use_threads(dof_blocks()),
-               [this, t] { (void)compute_forces_shared(t); });
+               [this, t] { (void)evaluate_shared(t, nullptr); });
     rethrow_shared_failure();
   }
 
   // --- SharedForceSystem (integrators/system.hpp) -------------------------------------------
-  // compute_forces for a stepper that runs a whole step in one parallel region: every thread of
+  // compute_forces for a stepper that runs whole steps in one parallel region: every thread of
   // the region calls it (it shares its loops among them and ends with a barrier, the forces
   // complete); outside a region one thread does all of it. An error is kept, not thrown out of
   // the region: every thread gets false, and rethrow_shared_failure() throws it afterwards.
+  // The step's last half-kick (and, when kick.drifts, the next step's kick-drift, packing and list
+  // check) is done on each gather block as soon as its forces are final: after the pairs, one
+  // pass over the particles where there were four (gather, kick, kick-drift, pack and check).
   //
   // Synchronisation: a barrier after the list check; a single block only when the lists are
   // rebuilt (or the team changed); a barrier after the pairs; a barrier after the gather, with
   // the sums and checks of finish_contacts done meanwhile by one thread. The three barriers are
   // a TeamBarrier (kernels/team_barrier.hpp), not `omp barrier`: the 2-thread step's wall went
   // down ~3 % (medians of 6 and 10 alternating runs, docs/performance.md).
-  [[nodiscard]] bool compute_forces_shared(double t) {
-    const auto me = std::size_t(omp_get_thread_num());
-    const auto threads = std::size_t(omp_get_num_threads());
-    // The pair kernel's packed kinematics and the list check, each thread on its share of the
-    // particles (integrators::thread_share: those velocity Verlet's step has just kick-drifted
-    // on this thread).
-    // The per-evaluation state is reset here too: nothing reads it again before the barrier.
-    {
-      const double travel = punch_travel_since_build(t);
-      const auto [begin, end] = my_particles();
-      pack_kinematics(p_.x.data(), p_.y.data(), p_.vx.data(), p_.vy.data(), begin, end,
-                      packed_.data());
-      if (!rebuild_next_ && nb_.needs_rebuild(p_.x, p_.y, travel, begin, end)) {
-#pragma omp atomic write
-        moved_ = true;
-      }
-      if (runs_threads_ == threads) {  // else the single block below sets every run
-        pair_runs_.reset_run(me, chunk_summary_.size());
-        gather_runs_.reset_run(me, gather_blocks());
-      }
-      if (me == 0) {
-        eval_time_ = t;
-        shared_error_ = side_failure_ = nullptr;
-        side_failure_key_ = std::numeric_limits<std::size_t>::max();
-        non_finite_ = side_non_finite_ = false;
-      }
-    }
-    barrier_.arrive_and_wait(threads);
-    // Every thread reads the same flags: they are cleared only after the next barrier.
-    if (rebuild_next_ || moved_ || runs_threads_ != threads) {
-#pragma omp single
-      keep_error(shared_error_, [&] { prepare_lists(t, threads); });
-      if (shared_error_) return false;
-    }
-    evaluate_contacts(t);  // ends with a barrier: every load is in
-    // The thread of the last particles: most of the side candidates sum_sides reads are its own.
-    if (me + 1 == threads) keep_error(shared_error_, [&] { finish_contacts(threads); });
-    gather_contacts();
-    barrier_.arrive_and_wait(threads);
-    if (non_finite_ || side_non_finite_) {
-#pragma omp single
-      if (!shared_error_) keep_error(shared_error_, [&] { report_non_finite(); });
-    }
-    if (shared_error_) return false;
-    if (c_.local_damping > 0) damp();
-    return true;
+  [[nodiscard]] bool compute_forces_shared(double t, const integrators::RangeKick& kick) {
+    return evaluate_shared(t, &kick);
   }
   void rethrow_shared_failure() {
     if (!shared_error_) return;
@@ -227,39 +186,19 @@ class Simulation {
   }
 
   // --- state and observation ----------------------------------------------------------------
-  [[nodiscard]] const Particles& particles() const noexcept {
-    return p_;
-  }
-  [[nodiscard]] Particles& particles() noexcept {
-    return p_;
-  }
-  [[nodiscard]] const std::optional<PunchBody>& punch() const noexcept {
-    return punch_;
-  }
-  [[nodiscard]] const std::vector<HalfPlane>& walls() const noexcept {
-    return walls_;
-  }
-  [[nodiscard]] std::size_t steps() const noexcept {
-    return steps_;
-  }
-  [[nodiscard]] const StepStats& stats() const noexcept {
-    return stats_;
-  }
-  [[nodiscard]] const Config& config() const noexcept {
-    return c_;
-  }
+  [[nodiscard]] const Particles& particles() const noexcept { return p_; }
+  [[nodiscard]] Particles& particles() noexcept { return p_; }
+  [[nodiscard]] const std::optional<PunchBody>& punch() const noexcept { return punch_; }
+  [[nodiscard]] const std::vector<HalfPlane>& walls() const noexcept { return walls_; }
+  [[nodiscard]] std::size_t steps() const noexcept { return steps_; }
+  [[nodiscard]] const StepStats& stats() const noexcept { return stats_; }
+  [[nodiscard]] const Config& config() const noexcept { return c_; }
 
   // Vertical force of the particles on the punch at the last evaluation (upward positive) [F].
-  [[nodiscard]] double punch_load() const noexcept {
-    return punch_force_.y();
-  }
-  [[nodiscard]] Vec2 punch_force() const noexcept {
-    return punch_force_;
-  }
+  [[nodiscard]] double punch_load() const noexcept { return punch_force_.y(); }
+  [[nodiscard]] Vec2 punch_force() const noexcept { return punch_force_; }
   // Sum of the wall reaction forces on the particles at the last evaluation [F].
-  [[nodiscard]] Vec2 wall_force_on_particles() const noexcept {
-    return wall_force_;
-  }
+  [[nodiscard]] Vec2 wall_force_on_particles() const noexcept { return wall_force_; }
 
   // Kinetic, potential, stored energies now; cumulative terms from the commits so far.
   [[nodiscard]] EnergyLedger ledger() const {
@@ -279,9 +218,7 @@ class Simulation {
   }
   // Rebuild the contact lists at the next evaluation (at a checkpoint, so that a run resumed
   // from it, which must build them then, continues with the same lists).
-  void request_rebuild() noexcept {
-    rebuild_next_ = true;
-  }
+  void request_rebuild() noexcept { rebuild_next_ = true; }
   // Resume: the history to place on the lists the next evaluation builds, and the cumulative
   // ledger terms and step count of the checkpoint.
   void restore(std::vector<ContactHistoryRecord> history, const EnergyLedger& cumulative,
@@ -394,6 +331,96 @@ class Simulation {
   [[nodiscard]] std::vector<ContactRecord> contact_records() const;
 
  private:
+  // compute_forces_shared, with the stepper's RangeKick or none (compute_forces).
+  [[nodiscard]] bool evaluate_shared(double t, const integrators::RangeKick* kick) {
+    const auto me = std::size_t(omp_get_thread_num());
+    const auto threads = std::size_t(omp_get_num_threads());
+    // The pair kernel's packed kinematics and the list check, each thread on its share of the
+    // particles (integrators::thread_share: those velocity Verlet's step has just kick-drifted
+    // on this thread), unless the last evaluation's RangeKick did both (prepared_).
+    // The per-evaluation state is reset here too: nothing reads it again before the barrier.
+    // The flags are cleared only where set: a thread may still be reading them at the end of the
+    // last evaluation of the same region (they are all false if it goes on).
+    const std::size_t parity = evaluations_ & 1;  // finish_contacts counts, after the barrier
+    {
+      if (!prepared_[parity]) prepare_evaluation(my_particles(), t, !rebuild_next_, moved_);
+      if (runs_threads_ == threads) {  // else the single block below sets every run
+        pair_runs_.reset_run(me, chunk_summary_.size());
+        gather_runs_.reset_run(me, gather_blocks());
+      }
+      if (me == 0) {
+        eval_time_ = t;
+        if (shared_error_) shared_error_ = nullptr;
+        if (side_failure_) side_failure_ = nullptr;
+        side_failure_key_ = std::numeric_limits<std::size_t>::max();
+        if (non_finite_) non_finite_ = false;
+        if (side_non_finite_) side_non_finite_ = false;
+      }
+    }
+    barrier_.arrive_and_wait(threads);
+    // Every thread reads the same flags: they are cleared only after the next barrier.
+    const bool rebuild = rebuild_next_ || moved_ || moved_ahead_[parity];
+    if (rebuild || runs_threads_ != threads) {
+#pragma omp single
+      keep_error(shared_error_, [&] { prepare_lists(t, threads, rebuild); });
+      if (shared_error_) return false;
+    }
+    evaluate_contacts(t);  // ends with a barrier: every load is in
+    // The thread of the last particles: most of the side candidates sum_sides reads are its own.
+    if (me + 1 == threads) keep_error(shared_error_, [&] { finish_contacts(threads, parity); });
+    // The kick in the gather, unless the damping must change the forces first (it runs after
+    // the gather) or the evaluation failed (a failure report reads the positions).
+    const bool kick_in_gather = kick && c_.local_damping == 0 && !failed_before_gather();
+    gather_contacts(kick_in_gather ? kick : nullptr, parity);
+    barrier_.arrive_and_wait(threads);
+    if (non_finite_ || side_non_finite_) {
+#pragma omp single
+      if (!shared_error_) keep_error(shared_error_, [&] { report_non_finite(); });
+    }
+    if (shared_error_) return false;
+    if (c_.local_damping > 0) {
+      damp();  // ends with a barrier
+      if (kick) {
+        const auto share = my_particles();
+        (*kick)(share.first, share.second);
+        if (kick->drifts) after_kick(share, *kick, parity);
+      }
+    }
+    return true;
+  }
+
+  // The packed kinematics and the list check of particles [first, last) for an evaluation at t;
+  // `moved` set if the list no longer holds.
+  // The check is skipped when `check` is false (a rebuild is due anyway).
+  void prepare_evaluation(std::pair<std::size_t, std::size_t> range, double t, bool check,
+                          bool& moved) {
+    const auto [begin, end] = range;
+    pack_kinematics(p_.x.data(), p_.y.data(), p_.vx.data(), p_.vy.data(), begin, end,
+                    packed_.data());
+    if (check && nb_.needs_rebuild(p_.x, p_.y, punch_travel_since_build(t), begin, end)) {
+#pragma omp atomic write
+      moved = true;
+    }
+  }
+  // After a RangeKick that drifted particles [first, last): their next evaluation prepared.
+  // Every range of the partition is, or the kick did not run at all: so every thread marks the
+  // next evaluation prepared.
+  void after_kick(std::pair<std::size_t, std::size_t> range, const integrators::RangeKick& kick,
+                  std::size_t parity) {
+    prepare_evaluation(range, kick.next_time, true, moved_ahead_[parity ^ 1]);
+#pragma omp atomic write
+    prepared_[parity ^ 1] = true;
+  }
+  // Whether the evaluation has failed by the pair barrier (a side contact, or a pair the chunk
+  // summaries flag): every thread reads the same, and then no thread moves a particle. It reads
+  // nothing finish_contacts writes meanwhile (it rethrows side_failure_, not its key).
+  [[nodiscard]] bool failed_before_gather() const noexcept {
+    if (side_failure_key_ != std::numeric_limits<std::size_t>::max()) return true;
+    for (const PairBatchSummary& c : chunk_summary_)
+      if (c.coincident > 0 || c.worst_overlap_ratio > c_.max_overlap_ratio) return true;
+    return false;
+  }
+
   static constexpr std::size_t chunk = 1024;  // fixed reduction blocks: thread-count independent
   static constexpr std::size_t gather_block = 256;  // particles per gather work item
   // Lists longer than this write their load records past the caches (LoadStores::streamed): a
@@ -570,8 +597,8 @@ class Simulation {
 
   // The rebuild when the list check failed or one was requested, and the work runs of the team
   // (one thread).
-  void prepare_lists(double t, std::size_t threads) {
-    if (rebuild_next_ || moved_) {
+  void prepare_lists(double t, std::size_t threads, bool rebuild_lists) {
+    if (rebuild_lists) {
       rebuild(t);
       if (!pending_import_.empty()) {
         (void)import_history(pending_import_);
@@ -620,8 +647,8 @@ class Simulation {
   }
 
   // Called by every thread of the region after evaluate_contacts: particle blocks (StealingRuns)
-  // gathered with their side loads. No barrier.
-  void gather_contacts() {
+  // gathered with their side loads, then kicked by `kick` (if any) while in cache. No barrier.
+  void gather_contacts(const integrators::RangeKick* kick, std::size_t parity) {
     const std::size_t n = p_.size();
     const auto me = std::size_t(omp_get_thread_num());
     bool finite = true, sides_finite = true;
@@ -630,6 +657,10 @@ class Simulation {
       finite &= gather_pair_loads(adjacency_, pair_loads_, weight_x_.data(), weight_y_.data(),
                                   first, last, p_.fx.data(), p_.fy.data(), p_.torque.data());
       sides_finite &= add_side_loads(side_ranges(first, last));
+      if (kick) {
+        (*kick)(first, last);
+        if (kick->drifts) after_kick({first, last}, *kick, parity);
+      }
     }
     if (!finite) {
 #pragma omp atomic write
@@ -762,8 +793,10 @@ class Simulation {
   // One thread, while the others gather (it reads only what the pair barrier completed): the
   // flags the evaluation started from are cleared, the side sums and chunk summaries taken in
   // fixed order, the pair and side checks made.
-  void finish_contacts(std::size_t threads) {
+  void finish_contacts(std::size_t threads, std::size_t parity) {
     moved_ = rebuild_next_ = false;
+    moved_ahead_[parity] = prepared_[parity] = false;  // this evaluation's: read before the barrier
+    ++evaluations_;
     runs_threads_ = threads;
     pending_ = {};
     sum_sides();
@@ -980,6 +1013,10 @@ class Simulation {
   std::size_t side_failure_key_ = 0;  // side_failure_'s place in the serial candidate order
   bool non_finite_ = false, side_non_finite_ = false;
   bool moved_ = false;  // a thread's share of the list check failed (compute_forces_shared)
+  // Per evaluation parity (evaluations_ & 1): whether a RangeKick packed and checked the
+  // particles for it, and whether that check failed (written during the evaluation before).
+  std::array<bool, 2> prepared_{}, moved_ahead_{};
+  std::size_t evaluations_ = 0;
   EnergyLedger ledger_;
   StepStats stats_;
   Vec2 punch_force_ = Vec2::Zero();

@@ -154,6 +154,74 @@ TEST(Threads, OneRegionStepIsThePlainCompositionBitwise) {
   expect_bitwise_equal(run(1, 0, steps), run(1, 0, steps, true));
 }
 
+// `chunks` steps at a time through VelocityVerlet::advance (each step's last kick and the next
+// step's kick-drift in the gather), recording the punch load after every step.
+Outcome run_advancing(int threads, double damping, const std::vector<std::size_t>& chunks,
+                      std::vector<double>* loads = nullptr,
+                      std::size_t* rebuilds_within = nullptr) {
+  omp_set_num_threads(threads);
+  Sim sim = make_bed(damping);
+  VelocityVerlet vv;
+  vv.initialize(sim, 0);
+  const double dt = sim.config().dt;
+  std::size_t step = 0;
+  for (const std::size_t n : chunks) {
+    std::size_t calls = 0, rebuilds = sim.stats().rebuilds;
+    vv.advance(sim, step, dt, n, [&](std::size_t k) noexcept {
+      EXPECT_EQ(k, step + calls);
+      // A rebuild after the chunk's first step was decided by a list check made in the gather.
+      if (rebuilds_within && calls > 0 && sim.stats().rebuilds > rebuilds) ++*rebuilds_within;
+      rebuilds = sim.stats().rebuilds;
+      ++calls;
+      if (loads) loads->push_back(sim.punch_load());
+    });
+    EXPECT_EQ(calls, n);
+    step += n;
+  }
+  omp_set_num_threads(1);
+  return outcome_of(sim);
+}
+
+// advance fuses the passes of consecutive steps; the result must be the steps one by one, to the
+// bit: with list rebuilds decided inside an advance, on one and two threads, and damped (the
+// kick then follows the damping instead of the gather).
+TEST(Threads, AdvanceIsStepByStepBitwise) {
+  constexpr int steps = 400;
+  const std::vector<std::size_t> chunks = {1, 37, 150, 212};  // 400 steps
+  const Outcome one = run(1, 0, steps);
+  std::size_t within = 0;
+  std::vector<double> loads;
+  const Outcome advanced = run_advancing(1, 0, chunks, &loads, &within);
+  expect_bitwise_equal(one, advanced);
+  // The same lists: a rebuild the fused check missed need not change these 400 steps' bits.
+  EXPECT_EQ(advanced.stats.rebuilds, one.stats.rebuilds);
+  EXPECT_GE(within, 1u);  // a rebuild decided by the fused list check
+  ASSERT_EQ(loads.size(), std::size_t(steps));
+  EXPECT_EQ(loads.back(), one.load);
+  expect_bitwise_equal(one, run_advancing(2, 0, chunks));
+  const Outcome damped = run(2, 0.7, 200);
+  expect_bitwise_equal(damped, run_advancing(2, 0.7, {120, 80}));
+  expect_bitwise_equal(damped, run_advancing(1, 0.7, {200}));
+}
+
+// The punch load after each step of an advance is the one-by-one step's.
+TEST(Threads, AdvanceReportsEachStepsLoad) {
+  omp_set_num_threads(1);
+  Sim sim = make_bed(0);
+  VelocityVerlet vv;
+  vv.initialize(sim, 0);
+  const double dt = sim.config().dt;
+  std::vector<double> expected;
+  for (int s = 0; s < 120; ++s) {
+    vv.step(sim, s * dt, dt);
+    expected.push_back(sim.punch_load());
+  }
+  ASSERT_GT(expected.back(), 0.0);  // the punch is in contact by then
+  std::vector<double> loads;
+  (void)run_advancing(1, 0, {120}, &loads);
+  EXPECT_EQ(loads, expected);
+}
+
 // A copy of a simulation mid-run owns all its state: with the original gone, it steps on on two
 // threads bitwise as the uncopied run does (its blocks point at its own arrays, its work runs
 // are set for the team that last evaluated it).
