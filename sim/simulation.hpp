@@ -171,6 +171,10 @@ class Simulation {
   }
   void rethrow_shared_failure() {
     if (!shared_error_) return;
+    // A failed evaluation may have prepared the next one from kinematics the caller will not
+    // step on from: the next evaluation packs and checks afresh.
+    prepared_ = {};
+    moved_ahead_ = {};
     const std::exception_ptr e = std::exchange(shared_error_, nullptr);
     std::rethrow_exception(e);
   }
