@@ -146,16 +146,19 @@ class PairHistory {
  public:
   using History = typename Model::History;
   static_assert(sizeof(typename Model::NormalLaw::State) == sizeof(double));
-  struct Read {  // nullptr for a law the model does not have
-    const double* normal = nullptr;
-    const double* tangential = nullptr;
-    const double* rolling = nullptr;
+  // Each column from slot k on; nullptr for a law the model does not have.
+  template <class T>
+  struct Columns {
+    T* normal = nullptr;
+    T* tangential = nullptr;
+    T* rolling = nullptr;
+    [[nodiscard]] Columns from(std::size_t k) const noexcept {
+      auto at = [k](T* p) { return p ? p + k : p; };
+      return {at(normal), at(tangential), at(rolling)};
+    }
   };
-  struct Write {
-    double* normal = nullptr;
-    double* tangential = nullptr;
-    double* rolling = nullptr;
-  };
+  using Read = Columns<const double>;
+  using Write = Columns<double>;
 
   PairHistory() = default;
   explicit PairHistory(std::size_t n) { resize(n); }
@@ -435,7 +438,6 @@ template <class Model>
     const PairIndex* pairs, const typename PairHistory<Model>::Read& h,
     const typename PairHistory<Model>::Write& next, PackedPairLoad* load, std::size_t begin,
     std::size_t end, LoadStores stores = LoadStores::cached) noexcept {
-  auto at = [](auto* p, std::size_t k) { return p ? p + k : p; };
   PairBatchSummary sum;
   detail::PairBlock block;
   detail::PairBlockContact block_contact;
@@ -444,12 +446,8 @@ template <class Model>
     const std::size_t n = std::min(detail::pair_block, end - base);
     detail::load_pair_block(p, pairs + base, n, block);
     const PairRadii rb{r.ri + base, r.rj + base, r.r_eff + base};
-    const typename PairHistory<Model>::Read hb{at(h.normal, base), at(h.tangential, base),
-                                               at(h.rolling, base)};
-    const typename PairHistory<Model>::Write nb{at(next.normal, base), at(next.tangential, base),
-                                                at(next.rolling, base)};
-    detail::evaluate_pair_block<Model>(c, dt, block, rb, n, hb, nb, block_contact, block_loads,
-                                       sum);
+    detail::evaluate_pair_block<Model>(c, dt, block, rb, n, h.from(base), next.from(base),
+                                       block_contact, block_loads, sum);
     detail::store_pair_loads(block_loads, n, load + base, stores);
   }
 #if defined(__AVX__)

@@ -347,7 +347,8 @@ class Simulation {
     // last evaluation of the same region (they are all false if it goes on).
     const std::size_t parity = evaluations_ & 1;  // finish_contacts counts, after the barrier
     {
-      if (!prepared_[parity]) prepare_evaluation(my_particles(), t, !rebuild_next_, moved_);
+      if (!prepared_[parity])
+        prepare_evaluation(my_particles(), punch_travel_since_build(t), !rebuild_next_, moved_);
       if (runs_threads_ == threads) {  // else the single block below sets every run
         pair_runs_.reset_run(me, chunk_summary_.size());
         gather_runs_.reset_run(me, gather_blocks());
@@ -385,33 +386,41 @@ class Simulation {
     if (c_.local_damping > 0) {
       damp();  // ends with a barrier
       if (kick) {
-        const auto share = my_particles();
-        (*kick)(share.first, share.second);
-        if (kick->drifts) after_kick(share, *kick, parity);
+        kick_range(*kick, my_particles(), travel_for(*kick), parity);
+        mark_prepared(*kick, parity);
       }
     }
     return true;
   }
 
-  // The packed kinematics and the list check of particles [first, last) for an evaluation at t;
-  // `moved` set if the list no longer holds.
+  // The packed kinematics and the list check of particles [first, last) for an evaluation whose
+  // punch has travelled `travel` since the build; `moved` set if the list no longer holds.
   // The check is skipped when `check` is false (a rebuild is due anyway).
-  void prepare_evaluation(std::pair<std::size_t, std::size_t> range, double t, bool check,
+  void prepare_evaluation(std::pair<std::size_t, std::size_t> range, double travel, bool check,
                           bool& moved) {
     const auto [begin, end] = range;
     pack_kinematics(p_.x.data(), p_.y.data(), p_.vx.data(), p_.vy.data(), begin, end,
                     packed_.data());
-    if (check && nb_.needs_rebuild(p_.x, p_.y, punch_travel_since_build(t), begin, end)) {
+    if (check && nb_.needs_rebuild(p_.x, p_.y, travel, begin, end)) {
 #pragma omp atomic write
       moved = true;
     }
   }
-  // After a RangeKick that drifted particles [first, last): their next evaluation prepared.
-  // Every range of the partition is, or the kick did not run at all: so every thread marks the
-  // next evaluation prepared.
-  void after_kick(std::pair<std::size_t, std::size_t> range, const integrators::RangeKick& kick,
-                  std::size_t parity) {
-    prepare_evaluation(range, kick.next_time, true, moved_ahead_[parity ^ 1]);
+  // The punch's travel since the build at the evaluation `kick` drifts for (0 if it does not).
+  [[nodiscard]] double travel_for(const integrators::RangeKick& kick) const noexcept {
+    return kick.drifts ? punch_travel_since_build(kick.next_time) : 0.0;
+  }
+  // `kick` on particles [first, last) and, when it drifts them, their packing and list check for
+  // the next evaluation.
+  void kick_range(const integrators::RangeKick& kick, std::pair<std::size_t, std::size_t> range,
+                  double travel, std::size_t parity) {
+    kick(range.first, range.second);
+    if (kick.drifts) prepare_evaluation(range, travel, true, moved_ahead_[parity ^ 1]);
+  }
+  // Once `kick` has run on every range of the partition (on whichever thread): a drifting kick
+  // prepared the next evaluation. Every thread marks it, after its own ranges.
+  void mark_prepared(const integrators::RangeKick& kick, std::size_t parity) {
+    if (!kick.drifts) return;
 #pragma omp atomic write
     prepared_[parity ^ 1] = true;
   }
@@ -421,8 +430,12 @@ class Simulation {
   [[nodiscard]] bool failed_before_gather() const noexcept {
     if (side_failure_key_ != std::numeric_limits<std::size_t>::max()) return true;
     for (const PairBatchSummary& c : chunk_summary_)
-      if (c.coincident > 0 || c.worst_overlap_ratio > c_.max_overlap_ratio) return true;
+      if (pairs_ran_away(c.coincident, c.worst_overlap_ratio)) return true;
     return false;
+  }
+  // The pair check of finish_contacts: coincident centres, or an overlap beyond the guard.
+  [[nodiscard]] bool pairs_ran_away(std::size_t coincident, double worst) const noexcept {
+    return coincident > 0 || worst > c_.max_overlap_ratio;
   }
 
   static constexpr std::size_t chunk = 1024;  // fixed reduction blocks: thread-count independent
@@ -656,16 +669,15 @@ class Simulation {
     const std::size_t n = p_.size();
     const auto me = std::size_t(omp_get_thread_num());
     bool finite = true, sides_finite = true;
+    const double travel = kick ? travel_for(*kick) : 0.0;
     for (std::size_t b; (b = gather_runs_.next(me)) != StealingRuns::none;) {
       const std::size_t first = b * gather_block, last = std::min(n, first + gather_block);
       finite &= gather_pair_loads(adjacency_, pair_loads_, weight_x_.data(), weight_y_.data(),
                                   first, last, p_.fx.data(), p_.fy.data(), p_.torque.data());
       sides_finite &= add_side_loads(side_ranges(first, last));
-      if (kick) {
-        (*kick)(first, last);
-        if (kick->drifts) after_kick({first, last}, *kick, parity);
-      }
+      if (kick) kick_range(*kick, {first, last}, travel, parity);
     }
+    if (kick) mark_prepared(*kick, parity);
     if (!finite) {
 #pragma omp atomic write
       non_finite_ = true;
@@ -814,7 +826,7 @@ class Simulation {
     }
     stats_.contacts = contacts;
     stats_.max_overlap_ratio = worst;
-    if (coincident > 0 || worst > c_.max_overlap_ratio) report_pair_failure();
+    if (pairs_ran_away(coincident, worst)) report_pair_failure();
     if (side_failure_) std::rethrow_exception(std::exchange(side_failure_, nullptr));
   }
   // After the gather (one thread), when a gathered total is not finite.
