@@ -98,7 +98,7 @@ run_bench() {  # filter out.json
 rows=()
 row() { rows+=("$(printf '%-44s %-34s %-8s %s' "$1" "$2" "$3" "$4")"); }
 
-step=() step0=() speed=() ceiling=() spread=() study=() ratio=() lammps_ns=() vdem_ns=()
+step=() step0=() speed=() ceiling=() spread=() study=() ratio=() ln="" vn=""
 for r in $(seq 1 "$repeats"); do
   echo "targets.sh: round $r of $repeats ($(date -u +%H:%M:%S) UTC)" >&2
   if wants step; then
