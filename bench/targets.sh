@@ -81,14 +81,24 @@ else:
     sys.exit(f"targets.sh: no counter {name} of {prefix} in {path}")
 PY
 }
-summary() {  # values... -> "median [min-max]"
+stats() {  # values... -> "median min max"
   printf '%s\n' "$@" | sort -g | awk '{a[NR] = $1} END {
-    m = (NR % 2) ? a[(NR + 1) / 2] : (a[NR / 2] + a[NR / 2 + 1]) / 2
-    printf "%.3g [%.3g-%.3g]", m, a[1], a[NR] }'
+    print ((NR % 2) ? a[(NR + 1) / 2] : (a[NR / 2] + a[NR / 2 + 1]) / 2), a[1], a[NR] }'
 }
-median() { printf '%s\n' "$@" | sort -g | awk '{a[NR] = $1} END {print (NR % 2) ? a[(NR + 1) / 2] : (a[NR / 2] + a[NR / 2 + 1]) / 2}'; }
-verdict() {  # value op target -> yes/no
-  awk -v v="$1" -v t="$3" -v op="$2" 'BEGIN { ok = (op == "<=") ? v <= t : v >= t; print ok ? "yes" : "no" }'
+summary() {  # values... -> "median [min-max]"
+  local m lo hi
+  read -r m lo hi < <(stats "$@")
+  awk -v m="$m" -v lo="$lo" -v hi="$hi" 'BEGIN { printf "%.3g [%.3g-%.3g]", m, lo, hi }'
+}
+verdict() {  # op target values... -> yes/no for the values' median
+  local op=$1 t=$2 m _
+  shift 2
+  read -r m _ < <(stats "$@")
+  awk -v v="$m" -v t="$t" -v op="$op" 'BEGIN { ok = (op == "<=") ? v <= t : v >= t; print ok ? "yes" : "no" }'
+}
+take() {  # array-name json benchmark-name-prefix counter: append the counter's value
+  local -n into=$1
+  into+=("$(counter "$2" "$3" "$4")")
 }
 run_bench() {  # filter out.json
   "$bench" --benchmark_filter="$1" --benchmark_format=json > "$2" 2> "$2.log" ||
@@ -103,17 +113,17 @@ for r in $(seq 1 "$repeats"); do
   echo "targets.sh: round $r of $repeats ($(date -u +%H:%M:%S) UTC)" >&2
   if wants step; then
     run_bench 'BM_FusedSteps' "$work/step.$r.json"
-    step+=("$(counter "$work/step.$r.json" 'BM_FusedSteps<PaperModel>' advance_ns)")
-    step0+=("$(counter "$work/step.$r.json" 'BM_FusedSteps<NoRollingModel>' advance_ns)")
+    take step "$work/step.$r.json" 'BM_FusedSteps<PaperModel>' advance_ns
+    take step0 "$work/step.$r.json" 'BM_FusedSteps<NoRollingModel>' advance_ns
   fi
   if wants threads; then
     run_bench 'BM_TwoCores' "$work/threads.$r.json"
-    speed+=("$(counter "$work/threads.$r.json" BM_TwoCores speedup_vs_fast)")
-    ceiling+=("$(counter "$work/threads.$r.json" BM_TwoCores ceiling_vs_fast)")
+    take speed "$work/threads.$r.json" BM_TwoCores speedup_vs_fast
+    take ceiling "$work/threads.$r.json" BM_TwoCores ceiling_vs_fast
   fi
   if wants scaling; then
     run_bench 'BM_StepScaling' "$work/scaling.$r.json"
-    spread+=("$(counter "$work/scaling.$r.json" BM_StepScaling max_over_min)")
+    take spread "$work/scaling.$r.json" BM_StepScaling max_over_min
   fi
   if wants study; then
     out="$work/study.$r"
@@ -135,17 +145,18 @@ if wants lammps; then
 fi
 
 wants step && row "one-core step <= 25 ns (km-50, advance)" "$(summary "${step[@]}") ns" \
-  "$(verdict "$(median "${step[@]}")" '<=' 25)" "km-0: $(summary "${step0[@]}") ns"
+  "$(verdict '<=' 25 "${step[@]}")" "km-0: $(summary "${step0[@]}") ns"
 wants threads && row "2-core speed-up >= 1.8 (BM_TwoCores)" "$(summary "${speed[@]}")" \
-  "$(verdict "$(median "${speed[@]}")" '>=' 1.8)" "host ceiling: $(summary "${ceiling[@]}")"
+  "$(verdict '>=' 1.8 "${speed[@]}")" "host ceiling: $(summary "${ceiling[@]}")"
 wants scaling && row "cost flat within 2x, 1e3..1e6 disks" "$(summary "${spread[@]}") (max/min)" \
-  "$(verdict "$(median "${spread[@]}")" '<=' 2)" ""
+  "$(verdict '<=' 2 "${spread[@]}")" ""
 wants study && row "deposition + 7 cases <= 60 s, 2 cores" "$(summary "${study[@]}") s" \
-  "$(verdict "$(median "${study[@]}")" '<=' 60)" ""
+  "$(verdict '<=' 60 "${study[@]}")" ""
 wants lammps && row "LAMMPS / vdem >= 10, 1 core (km-50)" "${ratio[0]} (median of $repeats)" \
-  "$(verdict "${ratio[0]}" '>=' 10)" "vdem $vn ns, LAMMPS $ln ns (the issue: ~350)"
+  "$(verdict '>=' 10 "${ratio[0]}")" "vdem $vn ns, LAMMPS $ln ns (the issue: ~350)"
 
 rev="$(git -C "$root" rev-parse --short HEAD 2> /dev/null || echo unknown)"
+git -C "$root" diff --quiet HEAD -- sim kernels contact integrators bench 2> /dev/null || rev="$rev+dirty"
 cpu="$(lscpu 2> /dev/null | awk -F: '/Model name/ {gsub(/^ +/, "", $2); print $2; exit}')"
 echo "vdem issue-7 targets: $(date -u '+%Y-%m-%d %H:%M') UTC, $cpu, $(nproc) cores, commit $rev"
 echo "each figure: median [range] of $repeats runs; raw output in $work"
