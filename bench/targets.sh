@@ -44,7 +44,7 @@ while [[ $# -gt 0 ]]; do
   case "$1" in
     --repeats) repeats="${2:?--repeats needs a value}"; shift 2 ;;
     --only) only="${2:?--only needs a value}"; shift 2 ;;
-    --build) build="$(cd "${2:?--build needs a value}" && pwd)" || die "--build $2: no such folder"; shift 2 ;;
+    --build) build="$(cd "${2:?--build needs a value}" 2> /dev/null && pwd)" || die "--build $2: no such folder"; shift 2 ;;
     --packing) packing="${2:?--packing needs a value}"; shift 2 ;;
     --work) work="${2:?--work needs a value}"; shift 2 ;;
     -h|--help) sed -n '2,/^set -euo/p' "$0" | sed '$d' | sed 's/^# \{0,1\}//'; exit 0 ;;
