@@ -53,20 +53,68 @@ inline void kick_drift(const DofBlock& b, double h, double dt) noexcept {
 #endif
 }
 
-// kick_drift on this thread's share of the block's elements (thread_share), with no work-sharing
-// construct: the elements each thread moves are known to the system it moves.
-inline void kick_drift_share(const DofBlock& b, double h, double dt) noexcept {
+// kick() and kick_drift() on elements [first, last) only, on the calling thread.
+inline void kick_range(const DofBlock& b, double h, std::size_t first, std::size_t last) noexcept {
+  double* __restrict v = b.v;
+  const double* __restrict w = b.inv_mass;
+  const double* __restrict f = b.force;
+  VDEM_PRAGMA(omp simd)
+  for (std::size_t i = first; i < last; ++i) v[i] += h * w[i] * f[i];
+}
+inline void kick_drift_range(const DofBlock& b, double h, double dt, std::size_t first,
+                             std::size_t last) noexcept {
   double* __restrict q = b.q;
   double* __restrict v = b.v;
   const double* __restrict w = b.inv_mass;
   const double* __restrict f = b.force;
-  const auto [begin, end] = thread_share(b.n);
   VDEM_PRAGMA(omp simd)
-  for (std::size_t i = begin; i < end; ++i) {
+  for (std::size_t i = first; i < last; ++i) {
     v[i] += h * w[i] * f[i];
     q[i] += dt * v[i];
   }
 }
+
+// kick_drift on this thread's share of the block's elements (thread_share), with no work-sharing
+// construct: the elements each thread moves are known to the system it moves.
+inline void kick_drift_share(const DofBlock& b, double h, double dt) noexcept {
+  const auto [begin, end] = thread_share(b.n);
+  kick_drift_range(b, h, dt, begin, end);
+}
+
+// The end of a velocity Verlet step on elements [first, last) of each block, and, when `drifts`,
+// the start of the next, in one pass: v <- v + kick F/m, then v <- v + next_kick F/m and
+// q <- q + dt v. Element by element it is kick() then kick_drift(): the same bits.
+// A SharedForceSystem (system.hpp) calls it on each range of elements as soon as their forces
+// are final, while they are in cache; `next_time` is the time of the evaluation the drift is for.
+struct RangeKick {
+  std::span<const DofBlock> blocks;
+  double kick = 0;       // [T] this step's last half-kick
+  bool drifts = false;   // whether the next step's kick and drift follow
+  double next_kick = 0;  // [T]
+  double dt = 0;         // [T] the next step's drift
+  double next_time = 0;  // [T] the next evaluation's time (when drifts)
+  void operator()(std::size_t first, std::size_t last) const noexcept {
+    for (const DofBlock& b : blocks) {
+      if (!drifts) {
+        kick_range(b, kick, first, last);
+        continue;
+      }
+      double* __restrict q = b.q;
+      double* __restrict v = b.v;
+      const double* __restrict w = b.inv_mass;
+      const double* __restrict f = b.force;
+      const double h = kick, h2 = next_kick, d = dt;
+      VDEM_PRAGMA(omp simd)
+      for (std::size_t i = first; i < last; ++i) {
+        double vi = v[i];
+        vi += h * w[i] * f[i];
+        vi += h2 * w[i] * f[i];
+        v[i] = vi;
+        q[i] += d * vi;
+      }
+    }
+  }
+};
 
 // Systems this large update their blocks with all threads: one parallel region per call.
 inline constexpr std::size_t parallel_dofs = 8192;

@@ -9,8 +9,6 @@
 #include <cstddef>
 #include <span>
 
-#include "../kernels/openmp.hpp"
-
 namespace vdem {
 
 struct DofBlock {
@@ -22,43 +20,7 @@ struct DofBlock {
 };
 
 namespace integrators {
-
-// The end of a velocity Verlet step on elements [first, last) of each block, and, when `drifts`,
-// the start of the next, in one pass: v <- v + kick F/m, then v <- v + next_kick F/m and
-// q <- q + dt v. Element by element it is block_ops.hpp's kick() then kick_drift(): the same bits.
-// A SharedForceSystem (below) calls it on each range of elements as soon as their forces are final,
-// while they are in cache; `next_time` is the time of the evaluation the drift is for.
-struct RangeKick {
-  std::span<const DofBlock> blocks;
-  double kick = 0;       // [T] this step's last half-kick
-  bool drifts = false;   // whether the next step's kick and drift follow
-  double next_kick = 0;  // [T]
-  double dt = 0;         // [T] the next step's drift
-  double next_time = 0;  // [T] the next evaluation's time (when drifts)
-  void operator()(std::size_t first, std::size_t last) const noexcept {
-    for (const DofBlock& b : blocks) {
-      double* __restrict q = b.q;
-      double* __restrict v = b.v;
-      const double* __restrict w = b.inv_mass;
-      const double* __restrict f = b.force;
-      const double h = kick, h2 = next_kick, d = dt;
-      if (drifts) {
-        VDEM_PRAGMA(omp simd)
-        for (std::size_t i = first; i < last; ++i) {
-          double vi = v[i];
-          vi += h * w[i] * f[i];
-          vi += h2 * w[i] * f[i];
-          v[i] = vi;
-          q[i] += d * vi;
-        }
-      } else {
-        VDEM_PRAGMA(omp simd)
-        for (std::size_t i = first; i < last; ++i) v[i] += h * w[i] * f[i];
-      }
-    }
-  }
-};
-
+struct RangeKick;  // the end of a velocity Verlet step on a range of elements (block_ops.hpp)
 }  // namespace integrators
 
 template <class S>
@@ -72,11 +34,11 @@ concept MechanicalSystem = requires(S& s, double t) {
 // opens, and which takes the end of the step into it, so that a step costs one region and one
 // pass over the elements after the forces: every thread of the region calls
 // compute_forces_shared(t, kick), which shares its loops among them and ends with a barrier.
-// It applies `kick` (a RangeKick) to each range of a partition of the elements once their
-// forces are final, on whichever thread gathered them, unless the evaluation fails. When
-// kick.drifts, the system may prepare its next evaluation (at kick.next_time) from each range
-// at once: the next call must then be that evaluation, in the same region, with no change to q
-// or v in between. An error is kept rather than thrown out of the region: every thread gets
+// It applies `kick` (a RangeKick, integrators/block_ops.hpp) to each range of a partition of the
+// elements once their forces are final, on whichever thread gathered them, unless the evaluation
+// fails. When kick.drifts, the system may prepare its next evaluation (at kick.next_time) from each
+// range at once: the next call must then be that evaluation, in the same region, with no change to
+// q or v in between. An error is kept rather than thrown out of the region: every thread gets
 // false, and rethrow_shared_failure(), called after the region, throws it. Called outside any
 // region, it runs on one thread. Before the first call of a region, each thread may have moved
 // its integrators::thread_share of every block with no barrier after: the system may read those
