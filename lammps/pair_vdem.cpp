@@ -46,9 +46,9 @@ void PairVdem::coeff(int narg, char** arg) {
   const vdem::lammps::Law parsed = vdem::lammps::parse_law(lmp, "pair_coeff vdem", narg, arg, iarg);
   if (iarg < narg)
     error->all(FLERR,
-               "pair_coeff vdem: unknown keyword {} (law keywords: k_normal unload_ratio "
-               "k_tangential friction k_rolling rolling_friction rolling_lever_scale "
-               "rolling_lever_fixed)",
+               "pair_coeff vdem: unknown keyword {} (law keywords: normal_law k_normal "
+               "unload_ratio restitution k_tangential friction k_rolling rolling_friction "
+               "rolling_lever_scale rolling_lever_fixed)",
                arg[iarg]);
   int count = 0;
   for (int i = ilo; i <= ihi; i++)

@@ -1,12 +1,13 @@
-// vdem plugin for LAMMPS — `pair_style vdem`: vdem's contact laws (Walton–Braun hysteretic
-// normal, Coulomb-capped tangential spring, rolling spring) between 2D disks
+// vdem plugin for LAMMPS — `pair_style vdem`: vdem's contact laws (Walton–Braun hysteretic or
+// linear spring–dashpot normal, Coulomb-capped tangential spring, rolling spring) between 2D disks
 // (`dimension 2`, `atom_style sphere`), evaluated by vdem's kernels (kernels/geometry.hpp,
 // contact/model.hpp, kernels/moment_update.hpp).
 //
 //   pair_style vdem [history FILE]
-//   pair_coeff I J k_normal K unload_ratio E_r k_tangential K_s friction mu
-//              [k_rolling K_m rolling_friction mu_m] [rolling_lever_scale s] [rolling_lever_fixed
-//              l]
+//   pair_coeff I J [normal_law walton_braun|linear_dashpot] k_normal K
+//              unload_ratio E_r (walton_braun) | restitution e (linear_dashpot)
+//              k_tangential K_s friction mu [k_rolling K_m rolling_friction mu_m]
+//              [rolling_lever_scale s] [rolling_lever_fixed l]      (lammps/contact_law.hpp)
 //
 // The per-contact history (largest overlap D, tangential spring f_s, rolling spring m_c) lives in
 // LAMMPS's neighbour-history fix, as for pair granular; it is committed once per step (not

@@ -1,70 +1,39 @@
 // vdem plugin for LAMMPS — parsing and validation of the contact law's keywords.
 #include "vdem_law.h"
 
+#include <algorithm>
 #include <array>
-#include <cmath>
-#include <cstring>
 #include <fstream>
+#include <map>
 #include <sstream>
 
-#include "contact/validate.hpp"
 #include "error.h"
 #include "lammps.h"
 #include "utils.h"
 
 namespace vdem::lammps {
 
-namespace {
-constexpr const char* usage =
-    "expected keywords k_normal K unload_ratio E_r k_tangential K_s friction mu "
-    "[k_rolling K_m rolling_friction mu_m [rolling_lever_scale s] [rolling_lever_fixed l]]";
-}
-
 Law parse_law(LAMMPS_NS::LAMMPS* lmp, const std::string& command, int narg, char** arg, int& iarg) {
-  using LAMMPS_NS::utils::numeric;
-  Law law;
-  constexpr std::array<const char*, 8> keys = {
-      "k_normal",  "unload_ratio",     "k_tangential",        "friction",
-      "k_rolling", "rolling_friction", "rolling_lever_scale", "rolling_lever_fixed"};
-  std::array<bool, keys.size()> seen{};
-  std::array<double, keys.size()> value{};
+  std::string normal_law;
+  std::map<std::string, double> numbers;
   while (iarg < narg) {
-    std::size_t k = 0;
-    while (k < keys.size() && std::strcmp(arg[iarg], keys[k]) != 0) ++k;
-    if (k == keys.size()) break;
+    const std::string key = arg[iarg];
+    const bool is_number =
+        std::find(law_numbers.begin(), law_numbers.end(), key) != law_numbers.end();
+    if (!is_number && key != "normal_law") break;
     if (iarg + 1 >= narg)
-      lmp->error->all(FLERR, "{}: keyword {} has no value ({})", command, keys[k], usage);
-    if (seen[k]) lmp->error->all(FLERR, "{}: keyword {} given twice", command, keys[k]);
-    seen[k] = true;
-    value[k] = numeric(FLERR, arg[iarg + 1], false, lmp);
+      lmp->error->all(FLERR, "{}: keyword {} has no value ({})", command, key, law_usage);
+    if (numbers.count(key) || (key == "normal_law" && !normal_law.empty()))
+      lmp->error->all(FLERR, "{}: keyword {} given twice", command, key);
+    if (is_number)
+      numbers[key] = LAMMPS_NS::utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+    else
+      normal_law = arg[iarg + 1];
     iarg += 2;
   }
-  for (std::size_t k = 0; k < 4; ++k)
-    if (!seen[k])
-      lmp->error->all(FLERR, "{}: missing coefficient {} ({})", command, keys[k], usage);
-  law.params.normal = {value[0], value[1]};
-  law.params.tangential = {value[2], value[3]};
-  const double k_rolling = seen[4] ? value[4] : 0.0;
-  if (!(k_rolling >= 0) || !std::isfinite(k_rolling))
-    lmp->error->all(
-        FLERR, "{}: {}", command,
-        describe("k_rolling", k_rolling, "0 (no rolling resistance) or a finite number > 0"));
-  law.rolling = k_rolling > 0;
-  if (law.rolling) {
-    if (!seen[5])
-      lmp->error->all(FLERR, "{}: missing coefficient rolling_friction (k_rolling > 0 needs it)",
-                      command);
-    law.params.rolling.k_rolling = k_rolling;
-    law.params.rolling.friction = value[5];
-    if (seen[6]) law.params.rolling.lever_scale = value[6];
-    if (seen[7]) law.params.rolling.lever_fixed = value[7];
-  } else {
-    for (std::size_t k = 5; k < keys.size(); ++k)
-      if (seen[k]) lmp->error->all(FLERR, "{}: {} given without k_rolling > 0", command, keys[k]);
-  }
-  const std::string m =
-      law.rolling ? vdem::validate(law.params) : vdem::validate(law.without_rolling());
-  if (!m.empty()) lmp->error->all(FLERR, "{}: {}", command, m);
+  Law law;
+  if (const std::string m = assemble_law(normal_law, numbers, law); !m.empty())
+    lmp->error->all(FLERR, "{}: {}", command, m);
   return law;
 }
 

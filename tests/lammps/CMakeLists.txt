@@ -12,7 +12,7 @@ add_executable(lammps_two_body two_body.cpp)
 target_link_libraries(lammps_two_body PRIVATE vdem vdem_options)
 
 set(_work ${CMAKE_CURRENT_BINARY_DIR}/work)
-foreach(_case walton_braun_impact oblique_gross_sliding oblique_sticking rolling_decay_on_wall spin_down)
+foreach(_case walton_braun_impact dashpot_impact dashpot_wall_impact oblique_gross_sliding oblique_sticking rolling_decay_on_wall spin_down)
   add_test(NAME lammps_two_body_${_case}
     COMMAND ${VDEM_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/two_body_cases.py --case ${_case}
       --lmp ${VDEM_LAMMPS_LMP} --plugin $<TARGET_FILE:vdemplugin>

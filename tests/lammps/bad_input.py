@@ -28,6 +28,23 @@ CASES = [
     # (name, deck body, expected words in the ERROR line; None = must run)
     ("valid", f"pair_style vdem\npair_coeff * * {LAW} k_rolling 5 rolling_friction 0.1\n"
               f"fix w all vdem/wall {LAW} plane 0 0 0 1 punch 4 7 6 8 0 -1\n", None),
+    ("valid dashpot", "pair_style vdem\npair_coeff * * normal_law linear_dashpot k_normal 1000 "
+     "restitution 0.5 k_tangential 1000 friction 0.1\nfix w all vdem/wall normal_law "
+     "linear_dashpot k_normal 1000 restitution 0.7 k_tangential 1000 friction 0 plane 0 0 0 1\n",
+     None),
+    ("restitution > 1", "pair_style vdem\npair_coeff * * normal_law linear_dashpot k_normal 1000 "
+     "restitution 1.5 k_tangential 1000 friction 0.1\n", ["restitution = 1.5", "(0, 1]"]),
+    ("dashpot without restitution", "pair_style vdem\npair_coeff * * normal_law linear_dashpot "
+     "k_normal 1000 k_tangential 1000 friction 0.1\n", ["missing coefficient restitution"]),
+    ("unload ratio with the dashpot", "pair_style vdem\npair_coeff * * normal_law linear_dashpot "
+     f"{LAW} restitution 0.5\n", ["unload_ratio is a keyword of the other normal law"]),
+    ("restitution with Walton-Braun", f"pair_style vdem\npair_coeff * * {LAW} restitution 0.5\n",
+     ["restitution is a keyword of the other normal law"]),
+    ("unknown normal law", f"pair_style vdem\npair_coeff * * normal_law hertz {LAW}\n",
+     ["normal_law hertz is invalid", "walton_braun or linear_dashpot"]),
+    ("wall dashpot restitution 0", f"pair_style vdem\npair_coeff * * {LAW}\nfix w all vdem/wall "
+     "normal_law linear_dashpot k_normal 1000 restitution 0 k_tangential 1000 friction 0 "
+     "plane 0 0 0 1\n", ["fix vdem/wall", "restitution = 0"]),
     ("missing coefficient", "pair_style vdem\npair_coeff * * k_normal 1000 unload_ratio 10 "
      "k_tangential 1000\n", ["pair_coeff vdem", "missing coefficient friction"]),
     ("negative stiffness", "pair_style vdem\npair_coeff * * k_normal -1000 unload_ratio 10 "

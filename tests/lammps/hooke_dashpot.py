@@ -45,23 +45,7 @@ import numpy as np
 here = os.path.dirname(os.path.abspath(__file__))
 sys.path[:0] = [os.path.join(here, "..", "..", "bench", "lammps"), here]
 from export_packing import tsuji_input_for  # noqa: E402  (the mapping under test)
-from two_body_cases import read_dump  # noqa: E402  ([step][atom][x y vx vy w fx fy tq])
-
-
-def zeta_of(e):
-    ln = math.log(e)
-    return -ln / math.sqrt(math.pi**2 + ln**2)
-
-
-def exact_impact(k, m, e):
-    """Duration and restitution of the clamped damped oscillator (docs/conventions.md)."""
-    z = zeta_of(e)
-    s = math.sqrt(1 - z * z)
-    wd = math.sqrt(k / m) * s
-    kappa = z / s
-    theta_c = math.pi - math.atan2(2 * z * s, 1 - 2 * z * z)
-    e_c = -math.exp(-kappa * theta_c) * (math.cos(theta_c) - kappa * math.sin(theta_c))
-    return theta_c / wd, e_c
+from two_body_cases import exact_impact, read_dump  # noqa: E402
 
 
 def run_lammps(lmp, work, name, lines, ndisk):

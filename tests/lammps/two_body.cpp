@@ -1,5 +1,6 @@
 // vdem's own run of a small disk system for the LAMMPS plugin comparison (tests/lammps): disks,
-// half-plane walls and gravity, with vdem's contact laws (contact/model.hpp), geometry
+// half-plane walls and gravity, with vdem's contact laws (contact/model.hpp, read from the
+// plugin's keywords by lammps/contact_law.hpp), geometry
 // (kernels/geometry.hpp), moment update and velocity Verlet integrator
 // (integrators/velocity_verlet.hpp): the same scheme as LAMMPS's fix nve/sphere.
 //
@@ -24,40 +25,35 @@
 #include <string>
 #include <vector>
 
-#include "contact/model.hpp"
 #include "integrators/velocity_verlet.hpp"
 #include "kernels/geometry.hpp"
 #include "kernels/moment_update.hpp"
+#include "lammps/contact_law.hpp"
 
 namespace {
 
 using namespace vdem;
 
-struct Law {
-  PaperModel::Params params;
-  bool rolling = false;
-};
+using lammps::Law;
 
+// A `law` or `wall_law` line's keywords, read as pair_coeff vdem reads them
+// (lammps/contact_law.hpp).
 Law parse_law(std::istringstream& in, const std::string& where) {
-  std::map<std::string, double> v;
-  std::string key;
-  double value = 0;
-  while (in >> key >> value) v[key] = value;
-  auto need = [&](const char* k) {
-    auto it = v.find(k);
-    if (it == v.end()) throw std::runtime_error(where + ": missing " + k);
-    return it->second;
-  };
-  Law law;
-  law.params.normal = {need("k_normal"), need("unload_ratio")};
-  law.params.tangential = {need("k_tangential"), need("friction")};
-  law.rolling = v.count("k_rolling") && v["k_rolling"] > 0;
-  if (law.rolling) {
-    law.params.rolling.k_rolling = v["k_rolling"];
-    law.params.rolling.friction = need("rolling_friction");
-    if (v.count("rolling_lever_scale")) law.params.rolling.lever_scale = v["rolling_lever_scale"];
-    if (v.count("rolling_lever_fixed")) law.params.rolling.lever_fixed = v["rolling_lever_fixed"];
+  std::map<std::string, double> numbers;
+  std::string normal_law, key, value;
+  while (in >> key) {
+    if (!(in >> value)) throw std::runtime_error(where + ": keyword " + key + " has no value");
+    if (key == "normal_law") {
+      normal_law = value;
+      continue;
+    }
+    std::size_t used = 0;
+    numbers[key] = std::stod(value, &used);
+    if (used != value.size()) throw std::runtime_error(where + ": " + key + " " + value);
   }
+  Law law;
+  if (const std::string m = lammps::assemble_law(normal_law, numbers, law); !m.empty())
+    throw std::runtime_error(where + ": " + m);
   return law;
 }
 
@@ -128,7 +124,8 @@ class System {
   }
 
  private:
-  std::vector<PaperModel::History> pair_hist_, pair_next_, wall_hist_, wall_next_;
+  using History = std::array<double, lammps::history_size>;  // D, f_s, m_c as LAMMPS keeps them
+  std::vector<History> pair_hist_, pair_next_, wall_hist_, wall_next_;
   std::array<DofBlock, 3> blocks_{};
   [[nodiscard]] Disk disk(std::size_t k) const {
     return {{x[k], y[k]}, {vx[k], vy[k]}, w[k], r[k], m[k]};
@@ -138,17 +135,10 @@ class System {
     fy[k] += l.force.y();
     tq[k] += l.torque;
   }
-  PairLoad evaluate(const Law& law, const PaperModel::History& h, PaperModel::History& next,
+  PairLoad evaluate(const Law& law, const History& h, History& next,
                     const ContactKinematics& k) const {
-    if (law.rolling) {
-      const auto res = PaperModel::evaluate(law.params, h, k, dt);
-      next = res.next;
-      return res.load;
-    }
-    const NoRollingModel::Params p{law.params.normal, law.params.tangential, {}};
-    const auto res = NoRollingModel::evaluate(p, {h.normal, h.tangential, {}}, k, dt);
-    next = {res.next.normal, res.next.tangential, {}};
-    return res.load;
+    next = h;
+    return lammps::evaluate(law, next.data(), k, dt, true);
   }
 };
 

@@ -33,7 +33,26 @@ def unit(a):
 
 
 def law_words(d):
-    return " ".join(f"{k} {v!r}" for k, v in d.items())
+    return " ".join(f"{k} {v}" if isinstance(v, str) else f"{k} {v!r}" for k, v in d.items())
+
+
+def zeta_of(e):
+    ln = math.log(e)
+    return -ln / math.sqrt(math.pi**2 + ln**2)
+
+
+def exact_impact(k, m, e):
+    """Duration and restitution of the clamped linear spring-dashpot impact (docs/conventions.md):
+    the force reaches zero at theta_c = pi - atan2(2 zeta sqrt(1 - zeta^2), 1 - 2 zeta^2),
+    theta = w0 sqrt(1 - zeta^2) t, and the bodies part with
+    e_c = -exp(-kappa theta_c) (cos theta_c - kappa sin theta_c), kappa = zeta / sqrt(1 - zeta^2)."""
+    z = zeta_of(e)
+    s = math.sqrt(1 - z * z)
+    wd = math.sqrt(k / m) * s
+    kappa = z / s
+    theta_c = math.pi - math.atan2(2 * z * s, 1 - 2 * z * z)
+    e_c = -math.exp(-kappa * theta_c) * (math.cos(theta_c) - kappa * math.sin(theta_c))
+    return theta_c / wd, e_c
 
 
 # ---------------------------------------------------------------- the cases -------------------
@@ -53,8 +72,43 @@ def case_walton_braun():
         law=dict(k_normal=k1, unload_ratio=er, k_tangential=k1, friction=0.0),
         disks=[(xi[0], xi[1], vi[0], vi[1], 0.0, ri, mi), (0.0, 0.0, vj[0], vj[1], 0.0, rj, mj)],
         dt=dt, steps=int(2.5 * math.pi * math.sqrt(meff / k1) / dt) + 10, box=(-4, 6, -4, 6),
-        measure=measure_impact, extra=dict(u=u, v0=v0, meff=meff, k1=k1, er=er,
-                                           tol=(0.01) ** 2))
+        measure=measure_impact,
+        extra=dict(u=u, v0=v0, restitution=1 / math.sqrt(er),
+                   duration=0.5 * math.pi * math.sqrt(meff / k1) * (1 + 1 / math.sqrt(er)),
+                   tol=(0.01) ** 2))
+
+
+def case_dashpot(wall):
+    """Head-on impact of the linear spring-dashpot (e = 0.316, the paper's 1/sqrt(E_r)), two
+    disks or a disk on a plane (m* = m): the clamped oscillator's restitution and duration
+    (exact_impact). The dashpot reads the half-step velocity, an error of first order in dt, about
+    zeta w0 dt in e: at w0 dt = 1e-3 the tolerance is 2 zeta w0 dt = 7e-4."""
+    k, e, v0, w0_dt = 1e4, 0.316, 1.0, 1e-3
+    law = dict(normal_law="linear_dashpot", k_normal=k, restitution=e, k_tangential=k,
+               friction=0.0)
+    duration, e_c = exact_impact(k, 1.0 if wall else 0.75, e)
+    tol = 2 * zeta_of(e) * w0_dt
+    if wall:
+        m, r = 1.0, 1.0
+        dt = w0_dt / math.sqrt(k / m)
+        u = (0.0, 1.0)
+        return dict(law=law, wall_law=law, planes=[(0.0, 0.0, 0.0, 1.0)],
+                    disks=[(0.0, r + 3.5 * v0 * dt, 0.0, -v0, 0.0, r, m)], dt=dt,
+                    steps=int(1.3 * duration / dt) + 10, box=(-3, 3, -1, 4),
+                    measure=measure_wall_impact,
+                    extra=dict(u=u, v0=v0, restitution=e_c, duration=duration, tol=tol))
+    mi, mj, ri, rj = 1.0, 3.0, 1.0, 1.5
+    dt = w0_dt / math.sqrt(k / (mi * mj / (mi + mj)))
+    u = unit(0.4)
+    c = ri + rj + 3.5 * v0 * dt
+    xi = [c * q for q in u]
+    vi = [-v0 * mj / (mi + mj) * q for q in u]
+    vj = [v0 * mi / (mi + mj) * q for q in u]
+    return dict(law=law, disks=[(xi[0], xi[1], vi[0], vi[1], 0.0, ri, mi),
+                                (0.0, 0.0, vj[0], vj[1], 0.0, rj, mj)],
+                dt=dt, steps=int(1.3 * duration / dt) + 10, box=(-4, 6, -4, 6),
+                measure=measure_impact,
+                extra=dict(u=u, v0=v0, restitution=e_c, duration=duration, tol=tol))
 
 
 def measure_impact(traj, c):
@@ -73,10 +127,27 @@ def measure_impact(traj, c):
     vrel = traj[-1, 0, 2:4] - traj[-1, 1, 2:4]
     e = c["extra"]
     return {
-        "restitution": ((vrel[0] * u[0] + vrel[1] * u[1]) / v0, 1 / math.sqrt(e["er"]), e["tol"]),
-        "duration": (t_off - t_on, 0.5 * math.pi * math.sqrt(e["meff"] / e["k1"])
-                     * (1 + 1 / math.sqrt(e["er"])), e["tol"]),
+        "restitution": ((vrel[0] * u[0] + vrel[1] * u[1]) / v0, e["restitution"], e["tol"]),
+        "duration": (t_off - t_on, e["duration"], e["tol"]),
     }
+
+
+def measure_wall_impact(traj, c):
+    """Restitution and duration of a disk's impact on the plane y = 0: the onset where the gap
+    y - R crosses zero, the release where the normal force (f_y) reaches zero, both interpolated
+    linearly between steps."""
+    e = c["extra"]
+    r = c["disks"][0][5]
+    overlap = r - traj[:, 0, 1]
+    fn = traj[:, 0, 6]
+    t = np.arange(len(traj)) * c["dt"]
+    on = int(np.argmax(overlap > 0))
+    t_on = t[on - 1] + (t[on] - t[on - 1]) * overlap[on - 1] / (overlap[on - 1] - overlap[on])
+    loaded = np.nonzero(fn > 0)[0]
+    a, b = loaded[-2], loaded[-1]
+    t_off = t[b] + (t[b] - t[a]) * fn[b] / (fn[a] - fn[b])
+    return {"restitution": (traj[-1, 0, 3] / e["v0"], e["restitution"], e["tol"]),
+            "duration": (t_off - t_on, e["duration"], e["tol"])}
 
 
 def oblique(sticking):
@@ -184,6 +255,8 @@ def measure_spin(traj, c):
 
 CASES = {
     "walton_braun_impact": case_walton_braun,
+    "dashpot_impact": lambda: case_dashpot(False),
+    "dashpot_wall_impact": lambda: case_dashpot(True),
     "oblique_gross_sliding": lambda: oblique(False),
     "oblique_sticking": lambda: oblique(True),
     "rolling_decay_on_wall": rolling_decay,
