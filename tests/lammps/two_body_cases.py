@@ -118,36 +118,33 @@ def measure_impact(traj, c):
     overlap = c["disks"][0][5] + c["disks"][1][5] - dist
     n = d / dist[:, None]
     fn = np.einsum("ij,ij->i", traj[:, 0, 5:7], n)  # normal force on disk 1
-    t = np.arange(len(traj)) * c["dt"]
-    on = int(np.argmax(overlap > 0))
-    t_on = t[on - 1] + (t[on] - t[on - 1]) * overlap[on - 1] / (overlap[on - 1] - overlap[on])
-    loaded = np.nonzero(fn > 0)[0]
-    a, b = loaded[-2], loaded[-1]
-    t_off = t[b] + (t[b] - t[a]) * fn[b] / (fn[a] - fn[b])
     vrel = traj[-1, 0, 2:4] - traj[-1, 1, 2:4]
     e = c["extra"]
     return {
         "restitution": ((vrel[0] * u[0] + vrel[1] * u[1]) / v0, e["restitution"], e["tol"]),
-        "duration": (t_off - t_on, e["duration"], e["tol"]),
+        "duration": (contact_duration(overlap, fn, c["dt"]), e["duration"], e["tol"]),
     }
 
 
-def measure_wall_impact(traj, c):
-    """Restitution and duration of a disk's impact on the plane y = 0: the onset where the gap
-    y - R crosses zero, the release where the normal force (f_y) reaches zero, both interpolated
-    linearly between steps."""
-    e = c["extra"]
-    r = c["disks"][0][5]
-    overlap = r - traj[:, 0, 1]
-    fn = traj[:, 0, 6]
-    t = np.arange(len(traj)) * c["dt"]
+def contact_duration(overlap, fn, dt):
+    """From the onset, where the overlap crosses zero, to the release, where the normal force
+    (extrapolated from the last two loaded steps) reaches zero; both linear between steps."""
+    t = np.arange(len(overlap)) * dt
     on = int(np.argmax(overlap > 0))
     t_on = t[on - 1] + (t[on] - t[on - 1]) * overlap[on - 1] / (overlap[on - 1] - overlap[on])
     loaded = np.nonzero(fn > 0)[0]
     a, b = loaded[-2], loaded[-1]
     t_off = t[b] + (t[b] - t[a]) * fn[b] / (fn[a] - fn[b])
+    return t_off - t_on
+
+
+def measure_wall_impact(traj, c):
+    """Restitution and duration of a disk's impact on the plane y = 0 (normal force f_y)."""
+    e = c["extra"]
+    overlap = c["disks"][0][5] - traj[:, 0, 1]
+    duration = contact_duration(overlap, traj[:, 0, 6], c["dt"])
     return {"restitution": (traj[-1, 0, 3] / e["v0"], e["restitution"], e["tol"]),
-            "duration": (t_off - t_on, e["duration"], e["tol"])}
+            "duration": (duration, e["duration"], e["tol"])}
 
 
 def oblique(sticking):
