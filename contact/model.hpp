@@ -1,6 +1,9 @@
 // vdem — composition of one normal, one tangential and one rolling law into a contact model.
 // A disabled law (NoTangential, NoRolling) has empty Params and State and emits no code: each
-// law runs under `if constexpr`, so a scene without rolling resistance never pays for it.
+// law runs under `if constexpr`, so a scene without rolling resistance never pays for it. The
+// same holds for the energy each law dissipates: a model with Ledger::off books none of it
+// (Result::dissipated stays zero), and a kernel that sums losses only under `if constexpr
+// (Model::books_losses)` leaves the laws' loss arithmetic unused, so the compiler removes it.
 #pragma once
 
 #include <array>
@@ -47,13 +50,22 @@ struct ModelParams {
   [[no_unique_address]] typename Rolling::Params rolling;
 };
 
-template <class Normal, class Tangential = NoTangential, class Rolling = NoRolling>
+// Whether a model books the energy its laws dissipate, per mechanism, for the energy ledger.
+// Off changes no force, torque or history: only the losses are not summed.
+enum class Ledger { on, off };
+
+template <class Normal, class Tangential = NoTangential, class Rolling = NoRolling,
+          Ledger L = Ledger::on>
 struct ContactModel {
   using NormalLaw = Normal;
   using TangentialLaw = Tangential;
   using RollingLaw = Rolling;
   static constexpr bool has_tangential = Tangential::enabled;
   static constexpr bool has_rolling = Rolling::enabled;
+  static constexpr bool books_losses = L == Ledger::on;
+  // The same laws with the losses booked or not (the history layout is the same).
+  using WithLedger = ContactModel<Normal, Tangential, Rolling, Ledger::on>;
+  using WithoutLedger = ContactModel<Normal, Tangential, Rolling, Ledger::off>;
 
   using Params = ModelParams<Normal, Tangential, Rolling>;
 
@@ -100,9 +112,9 @@ struct ContactModel {
   }
 
   struct Result {
-    PairLoad load;  // on i; the moment update applies the opposite to j
-    History next;   // committed by the time loop once per accepted step
-    Dissipation dissipated;
+    PairLoad load;           // on i; the moment update applies the opposite to j
+    History next;            // committed by the time loop once per accepted step
+    Dissipation dissipated;  // zero unless books_losses
   };
 
   // Evaluate a touching contact (k.overlap > 0). Pure: the caller commits `next`. Every law gets
@@ -116,19 +128,19 @@ struct ContactModel {
     if constexpr (has_tangential) c.v_t = k.v_t();
     const auto nr = Normal::evaluate(p.normal, h.normal, c);
     r.next.normal = nr.next;
-    r.dissipated.normal = nr.dissipated;
+    if constexpr (books_losses) r.dissipated.normal = nr.dissipated;
     r.load.force = nr.force * k.n;
     c.normal_force = nr.force;
     if constexpr (has_tangential) {
       const auto tr = Tangential::evaluate(p.tangential, h.tangential, c);
       r.next.tangential = tr.next;
-      r.dissipated.sliding = tr.dissipated;
+      if constexpr (books_losses) r.dissipated.sliding = tr.dissipated;
       r.load.force += tr.force * k.t;
     }
     if constexpr (has_rolling) {
       const auto rr = Rolling::evaluate(p.rolling, h.rolling, c);
       r.next.rolling = rr.next;
-      r.dissipated.rolling = rr.dissipated;
+      if constexpr (books_losses) r.dissipated.rolling = rr.dissipated;
       r.load.couple = rr.torque;
     }
     return r;

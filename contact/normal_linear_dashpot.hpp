@@ -61,7 +61,7 @@ struct LinearDashpotNormal {
                                        double overlap_rate, double m_eff, double dt) noexcept {
     const double gamma = c.damping_scale * std::sqrt(m_eff);
     const double damping = gamma * overlap_rate;
-    const double f = branchless::max(0.0, c.k_normal * overlap + damping);
+    const double f = branchless::max(0.0, branchless::mul_add(c.k_normal, overlap, damping));
     const double travel = overlap_rate * dt;
     const double closing = damping * branchless::min(travel, overlap);
     const double mid = overlap - 0.5 * travel;

@@ -105,7 +105,8 @@ inline void pair_masses(const double* mass, const PairIndex* pairs, std::size_t 
 }
 
 struct PairBatchSummary {
-  Dissipation dissipated;          // this evaluation's losses, including released springs
+  Dissipation dissipated;          // this evaluation's losses, including released springs (zero
+                                   // for a model without the ledger: Model::books_losses)
   std::size_t contacts = 0;        // touching pairs
   std::size_t coincident = 0;      // touching pairs with coincident centres (an error)
   double worst_overlap_ratio = 0;  // largest overlap / smaller radius among touching pairs
@@ -280,7 +281,7 @@ inline void evaluate_pair_block(const typename Model::Coefficients& c, double dt
     g.overlap[m] = overlap;
     g.fn[m] = branchless::keep_if(touch, nr.force);  // 0 for a pair that does not touch
     g.touch[m] = touch ? ~std::uint64_t{0} : 0;
-    loss_n += touch ? nr.dissipated : 0.0;
+    if constexpr (Model::books_losses) loss_n += touch ? nr.dissipated : 0.0;
     contacts += touch ? 1 : 0;
     coincident += (touch & (dist2 == 0)) ? 1 : 0;
     worst = branchless::max(worst, touch ? overlap / branchless::min(ri, rj) : 0.0);
@@ -289,7 +290,7 @@ inline void evaluate_pair_block(const typename Model::Coefficients& c, double dt
   for (std::size_t m = 0; m < n; ++m) {
     const bool touch = g.touch[m] != 0;
     const double nx = g.nx[m], ny = g.ny[m], fn = g.fn[m];
-    double fs = 0, ti = 0, tj = 0, s_loss = 0, r_loss = 0;
+    double fs = 0, ai = 0, aj = 0, ti = 0, tj = 0, s_loss = 0, r_loss = 0;
     // The tangential and rolling laws' context: f_n, and what their needs flags ask for.
     using Tangential = typename Model::TangentialLaw;
     using Rolling = typename Model::RollingLaw;
@@ -298,14 +299,14 @@ inline void evaluate_pair_block(const typename Model::Coefficients& c, double dt
     if constexpr (Model::has_tangential) {
       using State = typename Tangential::State;
       const State old = load_state<State, first_tangential>(hist, m);
-      const double ai = pri[m] - 0.5 * k.overlap, aj = prj[m] - 0.5 * k.overlap;
+      ai = pri[m] - 0.5 * k.overlap, aj = prj[m] - 0.5 * k.overlap;
       if constexpr (needs_of<Tangential>.tangential_velocity)
         k.v_t = branchless::keep_if(touch,
                                     b.dvx[m] * -ny + b.dvy[m] * nx - (ai * b.wi[m] + aj * b.wj[m]));
       const auto tr = Tangential::evaluate(c.tangential, old, k);
       fs = tr.force;
       store_state<State, first_tangential>(next_hist, m, touch, tr.next);
-      s_loss = tr.dissipated;
+      if constexpr (Model::books_losses) s_loss = tr.dissipated;
       ti = -ai * fs;
       tj = -aj * fs;
     }
@@ -317,18 +318,19 @@ inline void evaluate_pair_block(const typename Model::Coefficients& c, double dt
         k.omega_rel = branchless::keep_if(touch, b.wi[m] - b.wj[m]);
       const auto rr = Rolling::evaluate(c.rolling, old, k);
       store_state<State, first_rolling>(next_hist, m, touch, rr.next);
-      r_loss = rr.dissipated;
-      ti += rr.torque;
-      tj -= rr.torque;
+      if constexpr (Model::books_losses) r_loss = rr.dissipated;
+      // -a f_s + couple as one explicit multiply-add: written a*b + c*d, the compiler fuses one of
+      // the two products, and which one changed with code elsewhere in the loop (the loss sums).
+      ti = branchless::mul_add(-ai, fs, rr.torque);
+      tj = branchless::mul_add(-aj, fs, -rr.torque);
     }
     lfx[m] = branchless::keep_if(touch, fn * nx - fs * ny);
     lfy[m] = branchless::keep_if(touch, fn * ny + fs * nx);
     lti[m] = branchless::keep_if(touch, ti);
     ltj[m] = branchless::keep_if(touch, tj);
-    loss_s += s_loss;
-    loss_r += r_loss;
+    if constexpr (Model::books_losses) loss_s += s_loss, loss_r += r_loss;
   }
-  sum.dissipated += Dissipation{loss_n, loss_s, loss_r};
+  if constexpr (Model::books_losses) sum.dissipated += Dissipation{loss_n, loss_s, loss_r};
   sum.contacts += contacts;
   sum.coincident += coincident;
   sum.worst_overlap_ratio = branchless::max(sum.worst_overlap_ratio, worst);

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <bit>
+#include <cmath>
 #include <cstdint>
 
 namespace vdem::branchless {
@@ -25,6 +26,18 @@ namespace vdem::branchless {
 // a blend and a store: a demand load of a line the loop only writes.)
 [[nodiscard]] constexpr double keep_if(bool keep, double v) noexcept {
   return std::bit_cast<double>(std::bit_cast<std::uint64_t>(v) & (std::uint64_t{0} - keep));
+}
+
+// a * b + c, rounded once where the machine has a fused multiply-add (std::fma, one instruction
+// that vectorises), else twice. An expression a * b + c * d leaves it to the compiler which
+// product to fuse, and its pick can change with unrelated code in the same loop; this one has the
+// same bits wherever it is written.
+[[nodiscard]] inline double mul_add(double a, double b, double c) noexcept {
+#if defined(__FMA__) || defined(__ARM_FEATURE_FMA)
+  return std::fma(a, b, c);
+#else
+  return a * b + c;
+#endif
 }
 
 }  // namespace vdem::branchless

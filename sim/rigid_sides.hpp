@@ -1,7 +1,8 @@
 // vdem — the rigid sides of a simulation: fixed half-plane walls and the moving punch. Candidate
 // contacts are the particles within R + skin of a side at each list build, their history keyed
 // by (particle, side) and carried from build to build; each evaluation writes every candidate's
-// load, next history and dissipation into its own slot.
+// load, next history and dissipation into its own slot. A model without the ledger
+// (WallModel::books_losses false) books no dissipation: the slots stay zero and are not summed.
 #pragma once
 
 #include <algorithm>
@@ -229,7 +230,8 @@ class RigidSides {
     s.dissipated = h.wall_dissipated;
     s.wall_force = h.wall_force;
     if (!punch_) return s;
-    for (std::size_t c = 0; c < punch_cand_.size(); ++c) s.dissipated += punch_dissipated_[c];
+    if constexpr (WallModel::books_losses)
+      for (std::size_t c = 0; c < punch_cand_.size(); ++c) s.dissipated += punch_dissipated_[c];
     add_punch_force(h, punch_cand_.size());
     s.punch_force = -h.on_particles;
     s.work_punch = h.on_particles.dot(punch_->velocity) * laws_.dt;
@@ -279,7 +281,7 @@ class RigidSides {
   // h's wall sums carried on over the wall candidates [h.walls, end), in order.
   void add_walls(Head& h, std::size_t end) const noexcept {
     for (; h.walls < end; ++h.walls) {
-      h.wall_dissipated += wall_dissipated_[h.walls];
+      if constexpr (WallModel::books_losses) h.wall_dissipated += wall_dissipated_[h.walls];
       h.wall_force += Vec2{wall_load_[h.walls].fx, wall_load_[h.walls].fy};
     }
   }
@@ -295,9 +297,10 @@ class RigidSides {
                const typename WallModel::Params& prm, const typename WallModel::Coefficients& coeff,
                const History& h, History& next, Load& load, Dissipation& dissipated,
                std::int64_t tag) const {
-    dissipated = {};
+    if constexpr (WallModel::books_losses) dissipated = {};
     if (!g.in_contact()) {
-      if (!WallModel::is_fresh(h)) release(prm, h, p.radius[k], dissipated);
+      if constexpr (WallModel::books_losses)
+        if (!WallModel::is_fresh(h)) release(prm, h, p.radius[k], dissipated);
       next = {};
       load = {};
       if (g.is_error()) fail_contact(p, at, std::int64_t(k), tag, to_string(g.status));
@@ -312,7 +315,7 @@ class RigidSides {
     }
     const auto r = WallModel::evaluate(coeff, h, g.k, laws_.dt);
     next = r.next;
-    dissipated = r.dissipated;
+    if constexpr (WallModel::books_losses) dissipated = r.dissipated;
     load = {r.load.force.x(), r.load.force.y(), cross(g.k.r_i, r.load.force) + r.load.couple};
   }
 

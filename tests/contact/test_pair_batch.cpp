@@ -204,6 +204,91 @@ RC_GTEST_PROP(PairBatch, DashpotFrictionlessModelMatchesTheComposedKernels, ()) 
   check_against_composition<DashpotFrictionlessModel>();
 }
 
+// The ledger switch touches only the bookkeeping: Model and Model::WithoutLedger write the same
+// loads and histories, bit for bit, and the same contact counts; only the ledger-off run books no
+// dissipation. The random histories make most touching pairs slip or unload (and about 1 in 4
+// pairs releases its springs), so the ledger-on losses are positive: a switch that changed
+// nothing, or that also skipped a law, fails.
+template <class Model>
+void check_ledger_off_is_the_same_dynamics() {
+  using Off = typename Model::WithoutLedger;
+  static_assert(Model::books_losses && !Off::books_losses);
+  const std::size_t n = *rc::gen::inRange<std::size_t>(8, 3 * detail::pair_block + 7);
+  const Scene s = random_scene(n);
+  const PaperModel::Params paper = random_params();
+  const auto prm = narrowed<Model, typename Model::Params>(paper);
+  PairHistory<Model> h_on(n), next_on(n);
+  PairHistory<Off> h_off(n), next_off(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const double reach = s.radius[s.pairs[k].i] + s.radius[s.pairs[k].j];
+    const auto h = random_history(paper, uniform(1e-4, 0.2) * reach);
+    h_on.set(k, narrowed<Model, typename Model::History>(h));
+    h_off.set(k, narrowed<Off, typename Off::History>(h));
+  }
+  const double dt = uniform(1e-6, 1e-3);
+  std::vector<PackedPairLoad> on(n), off(n);
+  const auto s_on =
+      evaluate_pairs<Model>(Model::prepare(prm), dt, s.view(), s.radii(), s.pairs.data(),
+                            h_on.read(), next_on.write(), on.data(), 0, n);
+  const auto s_off = evaluate_pairs<Off>(Off::prepare(prm), dt, s.view(), s.radii(), s.pairs.data(),
+                                         h_off.read(), next_off.write(), off.data(), 0, n);
+  RC_ASSERT(std::memcmp(on.data(), off.data(), n * sizeof(PackedPairLoad)) == 0);
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto a = next_on.get(k);
+    const auto b = next_off.get(k);
+    static_assert(sizeof a == sizeof b);
+    RC_ASSERT(std::memcmp(&a, &b, sizeof a) == 0);
+  }
+  RC_ASSERT(s_on.contacts == s_off.contacts);
+  RC_ASSERT(s_on.coincident == s_off.coincident);
+  RC_ASSERT(std::bit_cast<std::uint64_t>(s_on.worst_overlap_ratio) ==
+            std::bit_cast<std::uint64_t>(s_off.worst_overlap_ratio));
+  RC_ASSERT(s_off.dissipated.normal == 0.0 && s_off.dissipated.sliding == 0.0 &&
+            s_off.dissipated.rolling == 0.0);
+  if (s_on.contacts > 0) RC_ASSERT(s_on.dissipated.total() > 0);
+}
+
+RC_GTEST_PROP(PairBatch, LedgerOffPaperModelWritesTheSameLoadsAndHistories, ()) {
+  check_ledger_off_is_the_same_dynamics<PaperModel>();
+}
+RC_GTEST_PROP(PairBatch, LedgerOffNoRollingModelWritesTheSameLoadsAndHistories, ()) {
+  check_ledger_off_is_the_same_dynamics<NoRollingModel>();
+}
+RC_GTEST_PROP(PairBatch, LedgerOffDashpotModelWritesTheSameLoadsAndHistories, ()) {
+  check_ledger_off_is_the_same_dynamics<DashpotModel>();
+}
+
+// The model's own evaluation (the rigid sides' path): the same load and next history, and no
+// dissipation booked.
+template <class Model>
+void check_ledger_off_model() {
+  using Off = typename Model::WithoutLedger;
+  const PaperModel::Params paper = random_params();
+  const auto prm = narrowed<Model, typename Model::Params>(paper);
+  const Scene s = random_scene(16);
+  std::size_t touching = 0;
+  double lost = 0;
+  for (const PairIndex& q : s.pairs) {
+    const auto g = disk_disk(s.disk(q.i), s.disk(q.j));
+    if (!g.in_contact()) continue;
+    ++touching;
+    const auto h = random_history(paper, uniform(1e-4, 0.2) * (s.radius[q.i] + s.radius[q.j]));
+    const auto on = Model::evaluate(prm, narrowed<Model, typename Model::History>(h), g.k, 1e-4);
+    const auto off = Off::evaluate(prm, narrowed<Off, typename Off::History>(h), g.k, 1e-4);
+    RC_ASSERT(std::memcmp(&on.load, &off.load, sizeof on.load) == 0);
+    RC_ASSERT(std::memcmp(&on.next, &off.next, sizeof on.next) == 0);
+    RC_ASSERT(off.dissipated.total() == 0.0);
+    lost += on.dissipated.total();
+  }
+  if (touching > 0) RC_ASSERT(lost > 0);
+}
+RC_GTEST_PROP(PairBatch, LedgerOffPaperModelEvaluatesTheSameLoadWithoutLosses, ()) {
+  check_ledger_off_model<PaperModel>();
+}
+RC_GTEST_PROP(PairBatch, LedgerOffDashpotModelEvaluatesTheSameLoadWithoutLosses, ()) {
+  check_ledger_off_model<DashpotModel>();
+}
+
 // A range [begin, end) evaluates exactly those pairs and leaves every other slot untouched.
 // The block copy (four pairs at a time from the packed records, then the rest one by one) gives
 // exactly the differences and rates a plain scalar copy gives: the same subtraction per component.
