@@ -52,14 +52,17 @@ int run(const std::string& scene_path, vdem::RunOptions o, bool machine) {
   const auto r = vdem::run_scene(scene, o);
   // A resumed run timed only the steps it ran itself.
   const std::size_t ran = r.steps - r.first_step;
+  char balance[96] = "no energy ledger (output.energy_ledger = false)";
+  if (r.energy_ledger)
+    std::snprintf(balance, sizeof balance,
+                  "energy residual %.3g lbf*in (%.2g of the energy turnover)", r.energy_residual,
+                  r.energy_scale > 0 ? std::abs(r.energy_residual) / r.energy_scale : 0.0);
   std::printf(
       "%s: %zu particles, %zu steps in %.2f s (%.0f steps/s, %.1f ns per particle-step); "
-      "max load %.4g lbf; energy residual %.3g lbf*in (%.2g of the energy turnover); results "
-      "%s\n",
+      "max load %.4g lbf; %s; results %s\n",
       scene.name.c_str(), r.particles, ran, r.wall_time_s, r.steps_per_s,
       ran && r.particles ? 1e9 * r.wall_time_s / double(ran) / double(r.particles) : 0.0,
-      r.max_load, r.energy_residual,
-      r.energy_scale > 0 ? std::abs(r.energy_residual) / r.energy_scale : 0.0, r.results.c_str());
+      r.max_load, balance, r.results.c_str());
   return 0;
 }
 

@@ -8,15 +8,17 @@ void Recorder::series(std::int64_t step, double t, double load, double indentati
   file.append("/observables/indentation", step, t, indentation, "in");
   file.append("/observables/kinetic", step, t, e.kinetic, "lbf in");
   file.append("/observables/potential", step, t, e.potential, "lbf in");
-  file.append("/observables/stored_normal", step, t, e.stored.normal, "lbf in");
-  file.append("/observables/stored_tangential", step, t, e.stored.tangential, "lbf in");
-  file.append("/observables/stored_rolling", step, t, e.stored.rolling, "lbf in");
-  file.append("/observables/dissipated_normal", step, t, e.dissipated.normal, "lbf in");
-  file.append("/observables/dissipated_sliding", step, t, e.dissipated.sliding, "lbf in");
-  file.append("/observables/dissipated_rolling", step, t, e.dissipated.rolling, "lbf in");
+  if (ledger) {
+    file.append("/observables/stored_normal", step, t, e.stored.normal, "lbf in");
+    file.append("/observables/stored_tangential", step, t, e.stored.tangential, "lbf in");
+    file.append("/observables/stored_rolling", step, t, e.stored.rolling, "lbf in");
+    file.append("/observables/dissipated_normal", step, t, e.dissipated.normal, "lbf in");
+    file.append("/observables/dissipated_sliding", step, t, e.dissipated.sliding, "lbf in");
+    file.append("/observables/dissipated_rolling", step, t, e.dissipated.rolling, "lbf in");
+  }
   file.append("/observables/work_punch", step, t, e.work_punch, "lbf in");
   file.append("/observables/work_walls", step, t, e.work_walls, "lbf in");
-  file.append("/observables/residual", step, t, e.balance_residual(), "lbf in");
+  if (ledger) file.append("/observables/residual", step, t, e.balance_residual(), "lbf in");
 }
 
 void Recorder::kinematics(const Particles& p, std::int64_t step, double t, double indentation) {

@@ -14,9 +14,10 @@ namespace vdem {
 
 struct Recorder {
   h5::File& file;
+  bool ledger = true;  // the energy ledger by mechanism (false: the run's models book no losses)
   std::size_t snapshots = 0;
-  // The scalar series under /observables at one step: the load, the indentation and every term
-  // of the energy ledger.
+  // The scalar series under /observables at one step: the load, the indentation and the terms of
+  // the energy ledger (without `ledger`: kinetic, potential and the work of punch and walls).
   void series(std::int64_t step, double t, double load, double indentation, const EnergyLedger& e);
   std::int64_t last_snapshot = -1;
   // One snapshot frame: the kinematics and, when `contacts`, the forces of every touching

@@ -9,6 +9,7 @@
 #include <random>
 #include <sstream>
 #include <thread>
+#include <type_traits>
 #include <variant>
 
 #include "checkpoint.hpp"
@@ -158,7 +159,7 @@ RunSummary run_with(const Scene& s, const SceneModel& m, const RunOptions& o, Pa
       throw;
     }
   }
-  Recorder obs{file};
+  Recorder obs{file, PM::books_losses};
   if (ck) obs.snapshots = std::size_t(ck->snapshots), obs.last_snapshot = ck->last_snapshot;
   const double dt = s.dt;
   const auto total = std::size_t(std::llround(s.duration / dt));
@@ -349,9 +350,12 @@ RunSummary run_with(const Scene& s, const SceneModel& m, const RunOptions& o, Pa
   sum.first_step = first_step;
   sum.wall_time_s = wall;
   sum.steps_per_s = wall > 0 ? double(step - first_step) / wall : 0;
-  sum.energy_residual = e.balance_residual();
-  sum.energy_scale =
-      std::abs(e.work_punch) + e.dissipated.total() + std::abs(e.kinetic) + e.stored.total();
+  sum.energy_ledger = PM::books_losses;
+  if constexpr (PM::books_losses) {
+    sum.energy_residual = e.balance_residual();
+    sum.energy_scale =
+        std::abs(e.work_punch) + e.dissipated.total() + std::abs(e.kinetic) + e.stored.total();
+  }
   sum.max_load = max_load;
   sum.particles = n;
   file.attribute("/", "wall_time_s", wall);
@@ -359,8 +363,11 @@ RunSummary run_with(const Scene& s, const SceneModel& m, const RunOptions& o, Pa
   file.attribute("/", "steps_per_s", sum.steps_per_s);
   file.attribute("/", "threads", std::int64_t(omp_get_max_threads()));
   file.attribute("/", "rebuilds", std::int64_t(sim.stats().rebuilds));
-  file.attribute("/", "energy_residual", sum.energy_residual);
-  file.attribute("/", "energy_scale", sum.energy_scale);
+  file.attribute("/", "energy_ledger", PM::books_losses ? "by mechanism" : "off");
+  if constexpr (PM::books_losses) {
+    file.attribute("/", "energy_residual", sum.energy_residual);
+    file.attribute("/", "energy_scale", sum.energy_scale);
+  }
   if (replayable) write_checkpoint(file, "/restart", state(next_target, max_load));
   sum.results = file.finish();
   if (o.verbosity > 1)
@@ -384,8 +391,24 @@ RunSummary run_scene(const Scene& scene, const RunOptions& o) {
   check_dt(s, p, m.run, o, "run.dt");
   set_threads(s, o);
   if (o.verbosity > 0) std::fprintf(stderr, "%s\n", describe(m.run.sides).c_str());
+  // Without the energy ledger the same laws run without their loss bookkeeping: compiled for
+  // velocity Verlet only (the production stepper; the others are for verification), which keeps
+  // the run's instantiations at 4/3 of those with the ledger alone.
   return dispatch(s.integrator, m.run.sides, [&](auto pm, auto wm, auto st2) {
-    return run_with<decltype(pm), decltype(wm), decltype(st2)>(s, m, o, std::move(p), packing);
+    using PM = decltype(pm);
+    using WM = decltype(wm);
+    using St = decltype(st2);
+    if (!s.output.energy_ledger) {
+      if constexpr (std::is_same_v<St, VelocityVerlet>)
+        return run_with<typename PM::WithoutLedger, typename WM::WithoutLedger, St>(
+            s, m, o, std::move(p), packing);
+      else
+        throw Error(s.file +
+                    ": output.energy_ledger = false needs run.integrator = "
+                    "\"velocity_verlet\", not \"" +
+                    std::string(to_string(s.integrator)) + "\"");
+    }
+    return run_with<PM, WM, St>(s, m, o, std::move(p), packing);
   });
 }
 

@@ -42,7 +42,8 @@ struct RunSummary {
   std::size_t first_step = 0;  // where this process started (a resumed run: its checkpoint)
   double wall_time_s = 0;
   double steps_per_s = 0;
-  double energy_residual = 0;  // final balance residual [F L]
+  bool energy_ledger = true;   // the ledger by mechanism was kept (output.energy_ledger)
+  double energy_residual = 0;  // final balance residual [F L] (0 without the ledger)
   double energy_scale = 0;     // |work of the punch| + |dissipated|, to judge the residual
   double max_load = 0;         // [F]
   std::size_t particles = 0;

@@ -280,6 +280,11 @@ Scene scene_from_table(const toml::table& root, const std::string& file_label) {
     out.snapshot_indentations = o->list("snapshot_indentations");
     out.snapshot_every = o->non_negative("snapshot_every", 0.0);
     out.contacts = o->boolean("contacts", true);
+    out.energy_ledger = o->boolean("energy_ledger", true);
+    if (!out.energy_ledger && s.integrator != IntegratorKind::velocity_verlet)
+      o->fail("energy_ledger", o->node("energy_ledger"),
+              std::string("true with run.integrator = \"") + to_string(s.integrator) +
+                  "\" (a run without the ledger steps with \"velocity_verlet\" only)");
     out.overwrite = o->boolean("overwrite", false);
     o->finish();
   }

@@ -101,6 +101,7 @@ struct Output {
   std::vector<double> snapshot_indentations;  // [L] snapshots at these punch travels
   double snapshot_every = 0;                  // [T] and/or periodically (0 = off)
   bool contacts = true;                       // contact forces in snapshots
+  bool energy_ledger = true;  // dissipation and stored energy by mechanism, and the balance
   bool overwrite = false;
 };
 

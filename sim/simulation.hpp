@@ -17,6 +17,11 @@
 // is computed once into a per-pair slot (in parallel), then every particle gathers its pairs'
 // loads in pair order (in parallel). No atomics, no thread-private buffers: the sums are bitwise
 // the same for any thread count. Ledger sums use fixed-size chunks for the same reason.
+//
+// The energy ledger by mechanism (dissipation and stored energy of each law) is kept when the
+// models book losses (ContactModel's Ledger, the scene's output.energy_ledger). Without it the
+// kernels sum no loss and the ledger holds the kinetic and potential energies and the work of the
+// punch and walls only; forces, torques and histories are the same bits either way.
 #pragma once
 
 #include <omp.h>
@@ -56,7 +61,12 @@ struct StepStats {
 
 template <class PairModel, class WallModel>
 class Simulation {
+  static_assert(PairModel::books_losses == WallModel::books_losses,
+                "the pair and side models keep the energy ledger, or neither does");
+
  public:
+  // Whether ledger() holds dissipation and stored energy by mechanism (and so a balance).
+  static constexpr bool books_losses = PairModel::books_losses;
   struct Config {
     typename PairModel::Params pair;
     typename WallModel::Params wall;
@@ -128,9 +138,11 @@ class Simulation {
   // Sum of the wall reaction forces on the particles at the last evaluation [F].
   [[nodiscard]] Vec2 wall_force_on_particles() const noexcept { return wall_force_; }
 
-  // Kinetic, potential, stored energies now; cumulative terms from the commits so far.
+  // Kinetic, potential, stored energies now; cumulative terms from the commits so far. Without
+  // the ledger (books_losses false) the stored and dissipated terms are zero.
   [[nodiscard]] EnergyLedger ledger() const {
     StoredEnergy e;
+    if constexpr (!books_losses) return book_.now(state_.p, state_.weight_x, state_.weight_y, e);
     auto add = [&e](const StoredEnergy& s) {
       e.normal += s.normal;
       e.tangential += s.tangential;
@@ -314,7 +326,7 @@ class Simulation {
     std::size_t contacts = 0, coincident = 0;
     double worst = 0;
     for (const PairBatchSummary& c : pairs_.summaries()) {  // fixed order: thread-count independent
-      pending.dissipated += c.dissipated;
+      if constexpr (books_losses) pending.dissipated += c.dissipated;
       contacts += c.contacts;
       coincident += c.coincident;
       worst = std::max(worst, c.worst_overlap_ratio);

@@ -121,6 +121,24 @@ TEST_F(BadInput, WrongChoice) {
               "run.integrator", "rk4", "one of \"symplectic_euler\" \"velocity_verlet\" \"gear\""});
 }
 
+// A run without the energy ledger is compiled for velocity Verlet only: another integrator is
+// refused at the key, naming both; a value that is not a bool is refused as one.
+TEST_F(BadInput, EnergyLedgerOffNeedsVelocityVerlet) {
+  std::string text = replace_line(kValid, "dt = ", "dt = 1.843e-5\nintegrator = \"gear\"");
+  text = replace_line(text, "snapshot_every = ", "snapshot_every = 5e-4\nenergy_ledger = false");
+  expect_all(load_error(text),
+             {path("scene.toml") + ":" + std::to_string(line_of(text, "energy_ledger")),
+              "output.energy_ledger = false", "run.integrator = \"gear\"", "velocity_verlet"});
+  const std::string not_bool =
+      replace_line(kValid, "snapshot_every = ", "snapshot_every = 5e-4\nenergy_ledger = \"no\"");
+  expect_all(load_error(not_bool), {"output.energy_ledger", "expected true or false"});
+  const std::string vv =
+      replace_line(kValid, "snapshot_every = ", "snapshot_every = 5e-4\nenergy_ledger = false");
+  const CliResult r = run_cli({"run", write("scene.toml", vv), "--out", path("out")});
+  EXPECT_EQ(r.status, 0) << r.output;
+  expect_all(r.output, {"no energy ledger (output.energy_ledger = false)"});
+}
+
 // A missing required value names the table's line (where it should have been).
 TEST_F(BadInput, MissingRequiredValue) {
   const std::string text = replace_line(kValid, "dt = ", "");

@@ -253,9 +253,11 @@ RunOptions one_thread(const Runs& r, const std::string& folder) {
   return o;
 }
 
-// Two results files hold the same run: every series, every snapshot frame, every contact frame
-// bitwise equal.
-void expect_same_results(const std::string& first, const std::string& second) {
+// Two results files hold the same run: every series of the first, every snapshot frame, every
+// contact frame bitwise equal. `series` is how many series and snapshot fields that makes at
+// least (the first file's ledger may be the shorter one of output.energy_ledger = false).
+void expect_same_results(const std::string& first, const std::string& second,
+                         std::size_t series = 16) {
   const auto a = h5::Reader::open(first), b = h5::Reader::open(second);
   std::size_t compared = 0;
   for (const auto& name : a.children("/observables")) {
@@ -287,7 +289,7 @@ void expect_same_results(const std::string& first, const std::string& second) {
         for (double c : da.data) contacts += std::size_t(c);
     }
   EXPECT_GT(contacts, 0u);
-  EXPECT_GE(compared, 16u);  // 11+ ledger and load series, 5 snapshot fields
+  EXPECT_GE(compared, series);  // 11+ ledger and load series, 5 snapshot fields
 }
 
 // Checkpoints every 0.01 s; a run stopped and resumed must give results bitwise equal to the
@@ -338,6 +340,64 @@ TEST(ScenePunch, CheckpointsChangeNothingBitwise) {
   EXPECT_EQ(with.steps, r.one.steps);
   EXPECT_EQ(with.energy_residual, r.one.energy_residual);
   expect_same_results(r.one.results, with.results);
+}
+
+// The tiny scene with friction and rolling resistance at the walls and the punch too, so that
+// every side books every mechanism; `extra` is appended to its [output] table (the last one).
+Scene frictional_sides(const std::string& extra) {
+  std::ifstream in(VDEM_TEST_SCENE);
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string t = text.str();
+  const std::string walls = "[contact.particle_wall]\nfriction = 0.0\n";
+  const auto at = t.find(walls);
+  EXPECT_NE(at, std::string::npos) << "the scene's wall law moved";
+  t.replace(at, walls.size(),
+            "[contact.particle_wall]\nfriction = 0.3\nk_rolling = 20.0\nrolling_friction = 0.1\n");
+  const std::string contact = "[contact.particle_particle]\n";
+  t.replace(t.find(contact), 0, "[contact]\nrolling_at_walls = true\n");
+  return parse_scene(t + extra, VDEM_TEST_SCENE);
+}
+
+// Without the energy ledger the same laws run without their loss bookkeeping: the trajectory
+// (every snapshot's positions, velocities, spins and rotations, the contact network, the load
+// series) and the energy series it keeps are the ledger run's, bit for bit. The ledger run's
+// losses of each mechanism are positive, so the bookkeeping skipped is not nothing; the file
+// without it says so and has no series by mechanism and no residual.
+TEST(ScenePunch, RunWithoutEnergyLedgerIsTheSameTrajectoryBitwise) {
+  const Runs& r = runs();
+  const Scene with = frictional_sides("");
+  const Scene without = frictional_sides("energy_ledger = false\n");
+  ASSERT_TRUE(with.output.energy_ledger);
+  ASSERT_FALSE(without.output.energy_ledger);
+  const RunSummary on = run_scene(with, one_thread(r, "ledger-on"));
+  const RunSummary off = run_scene(without, one_thread(r, "ledger-off"));
+  EXPECT_TRUE(on.energy_ledger);
+  EXPECT_FALSE(off.energy_ledger);
+  ASSERT_EQ(on.steps, off.steps);
+  EXPECT_EQ(on.max_load, off.max_load);
+  ASSERT_GT(on.max_load, 0);
+  // load, indentation, kinetic, potential, work_punch, work_walls; 5 snapshot fields.
+  expect_same_results(off.results, on.results, 11);
+  const auto a = h5::Reader::open(on.results), b = h5::Reader::open(off.results);
+  EXPECT_EQ(a.attribute_string("/", "energy_ledger"), "by mechanism");
+  EXPECT_EQ(b.attribute_string("/", "energy_ledger"), "off");
+  EXPECT_TRUE(a.has_attribute("/", "energy_residual"));
+  EXPECT_FALSE(b.has_attribute("/", "energy_residual"));
+  EXPECT_FALSE(b.has_attribute("/", "energy_scale"));
+  for (const char* name :
+       {"stored_normal", "stored_tangential", "stored_rolling", "dissipated_normal",
+        "dissipated_sliding", "dissipated_rolling", "residual"}) {
+    const std::string path = std::string("/observables/") + name;
+    EXPECT_TRUE(a.exists(path)) << name;
+    EXPECT_FALSE(b.exists(path)) << name;
+  }
+  for (const char* name : {"dissipated_normal", "dissipated_sliding", "dissipated_rolling"})
+    EXPECT_GT(a.read_series(std::string("/observables/") + name).value.data.back(), 0) << name;
+  EXPECT_GT(b.read_series("/observables/work_punch").value.data.back(), 0);
+  // The ledger run closes its balance as the plain scene's does (the sides' new losses booked).
+  ASSERT_GT(on.energy_scale, 0);
+  EXPECT_LT(std::abs(on.energy_residual) / on.energy_scale, 1e-3);
 }
 
 // A finished run of half the duration, extended with --continue, is bitwise the full run. The
