@@ -21,6 +21,11 @@
 //                         passes, as BM_Step's steps and as one VelocityVerlet::advance,
 //                         interleaved: ns per particle-step of each and their ratios; fails if
 //                         the three runs' kinematics are not bitwise equal
+// BM_LedgerOff<Model>     the same 54-step advances with the energy ledger (Model) and without it
+//                         (Model::WithoutLedger: no loss sums in the pair kernel and the sides),
+//                         interleaved batch by batch, one thread: on_ns, off_ns per particle-step
+//                         and off_over_on; fails if the two runs' kinematics are not bitwise equal.
+//                         BM_Step and BM_FusedSteps also run <Model, ledger off> variants.
 // BM_ComputeForces<Model> compute_forces only, same state every call (no rebuild, no commit)
 // BM_StepThreads/T        BM_Step with PaperModel on T threads (wall time); speedup = 1-thread
 //                         wall / T-thread wall of the runs just before it, in the same process
@@ -98,8 +103,12 @@ const std::string& packing_file() {
   return path;
 }
 
+// Walls and punch keep the energy ledger when the pairs do (Simulation asks for both or neither).
 template <class PM>
-using PunchSim = vdem::Simulation<PM, vdem::NoRollingModel>;
+using SideModel =
+    std::conditional_t<PM::books_losses, vdem::NoRollingModel, vdem::NoRollingModel::WithoutLedger>;
+template <class PM>
+using PunchSim = vdem::Simulation<PM, SideModel<PM>>;
 
 // The punch run of `case_file` on the settled bed, set up as vdem run does (history restored,
 // ledger reset), forces evaluated at t = 0 with the packing's contact history.
@@ -119,7 +128,7 @@ std::unique_ptr<PunchSim<PM>> punch_simulation(const char* case_file) {
   vdem::RunOptions o;
   o.packing = packing_file();
   auto sim = std::make_unique<PunchSim<PM>>(
-      vdem::build_simulation<PM, vdem::NoRollingModel>(s, vdem::scene_particles(s, o)));
+      vdem::build_simulation<PM, SideModel<PM>>(s, vdem::scene_particles(s, o)));
   static const vdem::ContactHistory history = vdem::packing_history(packing_file());
   vdem::VelocityVerlet vv;
   vdem::start_from_history(*sim, vv, history);
@@ -208,6 +217,52 @@ void BM_FusedSteps(benchmark::State& state, const char* case_file) {
   state.counters["advance_ns"] = seconds[2] * per;
   state.counters["step_over_passes"] = seconds[1] / seconds[0];
   state.counters["advance_over_passes"] = seconds[2] / seconds[0];
+}
+
+// The ledger's cost in the step: the same run with and without it, interleaved (the host's changes
+// hit both alike), as vdem run steps between two observations (one 54-step advance; the ledger's
+// observation itself is not timed).
+template <class PM>
+void BM_LedgerOff(benchmark::State& state, const char* case_file) {
+  using Off = typename PM::WithoutLedger;
+  const auto batch = std::size_t(state.range(0));
+  omp_set_num_threads(1);
+  auto on = punch_simulation<PM>(case_file);
+  auto off = punch_simulation<Off>(case_file);
+  on->set_adaptive_team(false);
+  off->set_adaptive_team(false);
+  const double dt = on->config().dt;
+  vdem::VelocityVerlet stepper;
+  double seconds[2] = {0, 0};
+  std::size_t steps = 0;
+  auto advance = [&](auto& sim, double& into) {
+    const auto start = Clock::now();
+    stepper.advance(sim, steps, dt, batch);
+    into += std::chrono::duration<double>(Clock::now() - start).count();
+  };
+  bool on_first = true;  // the order alternates: neither run always finds the other's cache
+  for (auto _ : state) {
+    if (on_first) {
+      advance(*on, seconds[0]);
+      advance(*off, seconds[1]);
+    } else {
+      advance(*off, seconds[1]);
+      advance(*on, seconds[0]);
+    }
+    on_first = !on_first;
+    steps += batch;
+  }
+  const vdem::Particles& a = on->particles();
+  const vdem::Particles& b = off->particles();
+  if (a.x != b.x || a.y != b.y || a.vx != b.vx || a.vy != b.vy || a.omega != b.omega ||
+      a.angle != b.angle || on->punch_load() != off->punch_load()) {
+    state.SkipWithError("the run without the ledger moved differently from the run with it");
+    return;
+  }
+  const double per = 1e9 / (double(a.size()) * double(steps));
+  state.counters["on_ns"] = seconds[0] * per;
+  state.counters["off_ns"] = seconds[1] * per;
+  state.counters["off_over_on"] = seconds[1] / seconds[0];
 }
 
 template <class PM>
@@ -391,6 +446,10 @@ void register_all() {
   benchmark::RegisterBenchmark("BM_Step<PaperModel>/km-50", BM_Step<PaperModel>, "km-50.toml")
       ->Unit(benchmark::kMillisecond)
       ->MinTime(1.0);
+  benchmark::RegisterBenchmark("BM_Step<PaperModel, ledger off>/km-50",
+                               BM_Step<PaperModel::WithoutLedger>, "km-50.toml")
+      ->Unit(benchmark::kMillisecond)
+      ->MinTime(1.0);
   benchmark::RegisterBenchmark("BM_Step<NoRollingModel>/km-0", BM_Step<NoRollingModel>, "km-0.toml")
       ->Unit(benchmark::kMillisecond)
       ->MinTime(1.0);
@@ -404,8 +463,18 @@ void register_all() {
       ->Arg(54)
       ->Unit(benchmark::kMillisecond)
       ->MinTime(2.0);
+  benchmark::RegisterBenchmark("BM_FusedSteps<PaperModel, ledger off>/km-50",
+                               BM_FusedSteps<PaperModel::WithoutLedger>, "km-50.toml")
+      ->Arg(54)
+      ->Unit(benchmark::kMillisecond)
+      ->MinTime(2.0);
   benchmark::RegisterBenchmark("BM_FusedSteps<NoRollingModel>/km-0", BM_FusedSteps<NoRollingModel>,
                                "km-0.toml")
+      ->Arg(54)
+      ->Unit(benchmark::kMillisecond)
+      ->MinTime(2.0);
+  benchmark::RegisterBenchmark("BM_LedgerOff<PaperModel>/km-50", BM_LedgerOff<PaperModel>,
+                               "km-50.toml")
       ->Arg(54)
       ->Unit(benchmark::kMillisecond)
       ->MinTime(2.0);

@@ -7,6 +7,10 @@
 #   step      bench_step BM_FusedSteps<PaperModel> advance_ns: one core, the settled 7503-disk bed
 #             under the punch, K^m = 50, 54-step advances (what `vdem run` does); target <= 25 ns
 #             per particle-step (one full case in <= 10 s). km-0 (no rolling code) is shown beside.
+#             With it, BM_LedgerOff<PaperModel> off_over_on: the same advances without the energy
+#             ledger (output.energy_ledger = false) over those with it, interleaved in one run,
+#             bitwise the same trajectory; target <= 1 (a run without the ledger does not pay
+#             for its bookkeeping).
 #   threads   bench_step BM_TwoCores speedup_vs_fast: one run on two threads against the faster core
 #             alone, bitwise the same trajectory; target >= 1.8. ceiling_vs_fast, what two
 #             independent one-core runs give at that moment, is shown beside (the host's ceiling).
@@ -124,13 +128,16 @@ run_bench() {  # filter out.json
 rows=()
 row() { rows+=("$(printf '%-44s %-34s %-8s %s' "$1" "$2" "$3" "$4")"); }
 
-step=() step0=() speed=() ceiling=() spread=() study=() ratio=() ln="" vn=""
+step=() step0=() ledger=() ledger_on=() ledger_off=() speed=() ceiling=() spread=() study=() ratio=() ln="" vn=""
 for r in $(seq 1 "$repeats"); do
   echo "targets.sh: round $r of $repeats ($(date -u +%H:%M:%S) UTC)" >&2
   if wants step; then
-    run_bench 'BM_FusedSteps' "$work/step.$r.json"
+    run_bench 'BM_FusedSteps|BM_LedgerOff' "$work/step.$r.json"
     take step "$work/step.$r.json" 'BM_FusedSteps<PaperModel>' advance_ns
     take step0 "$work/step.$r.json" 'BM_FusedSteps<NoRollingModel>' advance_ns
+    take ledger "$work/step.$r.json" 'BM_LedgerOff<PaperModel>' off_over_on
+    take ledger_on "$work/step.$r.json" 'BM_LedgerOff<PaperModel>' on_ns
+    take ledger_off "$work/step.$r.json" 'BM_LedgerOff<PaperModel>' off_ns
   fi
   if wants threads; then
     run_bench 'BM_TwoCores' "$work/threads.$r.json"
@@ -196,6 +203,8 @@ fi
 
 wants step && row "one-core step <= 25 ns (km-50, advance)" "$(summary "${step[@]}") ns" \
   "$(verdict '<=' 25 "${step[@]}")" "km-0: $(summary "${step0[@]}") ns"
+wants step && row "without the ledger, off / on <= 1 (km-50)" "$(summary "${ledger[@]}")" \
+  "$(verdict '<=' 1 "${ledger[@]}")" "on $(summary "${ledger_on[@]}") ns, off $(summary "${ledger_off[@]}") ns"
 wants threads && row "2-core speed-up >= 1.8 (BM_TwoCores)" "$(summary "${speed[@]}")" \
   "$(verdict '>=' 1.8 "${speed[@]}")" "host ceiling: $(summary "${ceiling[@]}")"
 wants scaling && row "cost flat within 2x, 1e3..1e6 disks" "$(summary "${spread[@]}") (max/min)" \
