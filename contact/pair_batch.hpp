@@ -1,7 +1,9 @@
 // vdem — the hot contact loop as one kernel: a range of candidate disk pairs (i < j), read from
 // structure-of-arrays particle data, evaluated with one ContactModel, each pair's loads written to
-// its own slot. It fuses disk_disk (geometry.hpp), the model's laws and moment_update
-// (moment_update.hpp) and is tested against exactly that composition (test_pair_batch.cpp).
+// its own slot. The model's parameters are one law set for every pair, or a table of law sets
+// with an entry per pair (PairLawTable: pairs of particle types); the law loops are the same. It
+// fuses disk_disk (geometry.hpp), the model's laws and moment_update (moment_update.hpp) and is
+// tested against exactly that composition (test_pair_batch.cpp).
 //
 // Why a fused kernel: the composition builds a Disk per side (seven loads), a ContactKinematics
 // with quantities no law reads (m*, the lever vectors) and branches per pair. Here every pair runs
@@ -23,12 +25,14 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cassert>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
 #include <span>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -150,7 +154,53 @@ class PairLoadBuffer {
   std::vector<PackedPairLoad> slots_;
 };
 
+// A table of law sets for a list of pairs whose particles have types: the distinct law sets
+// (`entries`, as prepared by Model::prepare) and, per pair of the list (indexed like the loads and
+// laid out with the PairRadii when the list is built), the entry of its pair of types. A pair
+// whose entry does not run a law the model compiles (K^s = 0 or K^m = 0) gets exactly zero force,
+// torque and loss from it (tangential_coulomb.hpp, rolling_spring.hpp).
+template <class Model>
+struct PairLawTable {
+  const typename Model::Coefficients* entries;
+  const std::uint16_t* pair_entry;  // per pair: index into entries
+};
+
 namespace detail {
+
+inline constexpr std::size_t pair_block = 128;  // pairs per block of the kernel
+
+// A law set as the doubles it is made of (every law's Coefficients holds doubles only).
+template <class Model>
+inline constexpr std::size_t coefficient_count = sizeof(typename Model::Coefficients) /
+                                                 sizeof(double);
+template <class Model>
+using CoefficientArray = std::array<double, coefficient_count<Model>>;
+// The block's law sets by column (field f of pair m at f * pair_block + m), so that the law loops
+// load each field of consecutive pairs as one vector (as an array of structures the loops were
+// left scalar); pair m's law set is rebuilt from its column entries. The law loops take pair m's
+// law set through law_at: the one law set of an untyped list, or the block's entry.
+template <class Model>
+struct BlockLaws {
+  using Coefficients = typename Model::Coefficients;
+  static_assert(std::is_trivially_copyable_v<Coefficients> &&
+                sizeof(Coefficients) == sizeof(CoefficientArray<Model>));
+  const double* __restrict column;  // coefficient_count<Model> x pair_block
+  [[nodiscard]] Coefficients operator[](std::size_t m) const noexcept {
+    CoefficientArray<Model> a;
+    for (std::size_t f = 0; f < a.size(); ++f) a[f] = column[f * pair_block + m];
+    return std::bit_cast<Coefficients>(a);
+  }
+};
+template <class Model>
+[[nodiscard]] inline const typename Model::Coefficients& law_at(
+    const typename Model::Coefficients& c, std::size_t) noexcept {
+  return c;
+}
+template <class Model>
+[[nodiscard]] inline typename Model::Coefficients law_at(const BlockLaws<Model>& c,
+                                                         std::size_t m) noexcept {
+  return c[m];
+}
 
 // A block of pairs' inputs, copied to contiguous arrays (L1-resident: 6 KB) so that the law
 // arithmetic runs on whole vectors. The copy is not left to the vectoriser on purpose: on the
@@ -158,7 +208,6 @@ namespace detail {
 // replace. With GCC or Clang it loads each side's packed record whole, subtracts, and transposes
 // four pairs into four vector stores; the subtraction is the same per component, so the block is
 // bitwise that of the scalar copy, which takes the rest (and everything with other compilers).
-inline constexpr std::size_t pair_block = 128;
 struct alignas(64) PairBlock {
   double dx[pair_block], dy[pair_block];    // [L] x_i - x_j
   double dvx[pair_block], dvy[pair_block];  // [L/T] v_i - v_j
@@ -234,9 +283,9 @@ struct alignas(64) PairBlockContact {
 // window). The kernel harness measured 0.888 of the one-loop time, bitwise the same
 // results (docs/performance.md): every value is the same expression, only stored and reloaded
 // between the loops.
-template <class Model>
-inline void evaluate_pair_block(const typename Model::Coefficients& c, double dt,
-                                const PairBlock& __restrict b, const PairRadii& r, std::size_t n,
+template <class Model, class Laws>
+inline void evaluate_pair_block(const Laws& c, double dt, const PairBlock& __restrict b,
+                                const PairRadii& r, std::size_t n,
                                 const typename PairHistory<Model>::Read& h,
                                 const typename PairHistory<Model>::Write& next,
                                 PairBlockContact& __restrict g, PairBlockLoads& __restrict load,
@@ -274,7 +323,7 @@ inline void evaluate_pair_block(const typename Model::Coefficients& c, double dt
       k.overlap_rate = -(b.dvx[m] * dx + b.dvy[m] * dy) * inv;
     if constexpr (needs_effective_mass<Normal>) k.m_eff = pmeff[m];
     const auto old_normal = load_state<typename Normal::State, 0>(hist, m);
-    const auto nr = Normal::evaluate(c.normal, old_normal, k);
+    const auto nr = Normal::evaluate(law_at<Model>(c, m).normal, old_normal, k);
     store_state<typename Normal::State, 0>(next_hist, m, touch, nr.next);
     g.nx[m] = dx * inv;
     g.ny[m] = dy * inv;
@@ -303,7 +352,7 @@ inline void evaluate_pair_block(const typename Model::Coefficients& c, double dt
       if constexpr (needs_of<Tangential>.tangential_velocity)
         k.v_t = branchless::keep_if(touch,
                                     b.dvx[m] * -ny + b.dvy[m] * nx - (ai * b.wi[m] + aj * b.wj[m]));
-      const auto tr = Tangential::evaluate(c.tangential, old, k);
+      const auto tr = Tangential::evaluate(law_at<Model>(c, m).tangential, old, k);
       fs = tr.force;
       store_state<State, first_tangential>(next_hist, m, touch, tr.next);
       if constexpr (Model::books_losses) s_loss = tr.dissipated;
@@ -316,7 +365,7 @@ inline void evaluate_pair_block(const typename Model::Coefficients& c, double dt
       if constexpr (needs_of<Rolling>.effective_radius) k.r_eff = preff[m];
       if constexpr (needs_of<Rolling>.relative_spin)
         k.omega_rel = branchless::keep_if(touch, b.wi[m] - b.wj[m]);
-      const auto rr = Rolling::evaluate(c.rolling, old, k);
+      const auto rr = Rolling::evaluate(law_at<Model>(c, m).rolling, old, k);
       store_state<State, first_rolling>(next_hist, m, touch, rr.next);
       if constexpr (Model::books_losses) r_loss = rr.dissipated;
       // -a f_s + couple as one explicit multiply-add: written a*b + c*d, the compiler fuses one of
@@ -377,6 +426,32 @@ store_pair_loads(const PairBlockLoads& __restrict l, std::size_t n, PackedPairLo
   for (; m < n; ++m) out[m] = {l.fx[m], l.fy[m], l.ti[m], l.tj[m]};
 }
 
+// The kernel over pairs[begin, end) in blocks; laws(base, n) gives the law source of the block of
+// n pairs from base.
+template <class Model, class BlockLawsOf>
+[[nodiscard]] inline PairBatchSummary evaluate_pair_blocks(
+    BlockLawsOf&& laws, double dt, const PairParticles& p, const PairRadii& r,
+    const PairIndex* pairs, const typename PairHistory<Model>::Read& h,
+    const typename PairHistory<Model>::Write& next, PackedPairLoad* load, std::size_t begin,
+    std::size_t end, LoadStores stores) noexcept {
+  PairBatchSummary sum;
+  detail::PairBlock block;
+  detail::PairBlockContact block_contact;
+  detail::PairBlockLoads block_loads;
+  for (std::size_t base = begin; base < end; base += detail::pair_block) {
+    const std::size_t n = std::min(detail::pair_block, end - base);
+    detail::load_pair_block(p, pairs + base, n, block);
+    const PairRadii rb{r.ri + base, r.rj + base, r.r_eff + base,
+                       r.m_eff ? r.m_eff + base : nullptr};
+    detail::evaluate_pair_block<Model>(laws(base, n), dt, block, rb, n, h.from(base),
+                                       next.from(base), block_contact, block_loads, sum);
+    detail::store_pair_loads(block_loads, n, load + base, stores);
+  }
+#if defined(__AVX__)
+  if (stores == LoadStores::streamed) _mm_sfence();  // the records visible to any thread next
+#endif
+  return sum;
+}
 }  // namespace detail
 
 // Evaluate pairs[begin, end): loads into slot k of `load` (written as `stores` says), the step's
@@ -390,23 +465,32 @@ template <class Model>
     const PairIndex* pairs, const typename PairHistory<Model>::Read& h,
     const typename PairHistory<Model>::Write& next, PackedPairLoad* load, std::size_t begin,
     std::size_t end, LoadStores stores = LoadStores::cached) noexcept {
-  PairBatchSummary sum;
-  detail::PairBlock block;
-  detail::PairBlockContact block_contact;
-  detail::PairBlockLoads block_loads;
-  for (std::size_t base = begin; base < end; base += detail::pair_block) {
-    const std::size_t n = std::min(detail::pair_block, end - base);
-    detail::load_pair_block(p, pairs + base, n, block);
-    const PairRadii rb{r.ri + base, r.rj + base, r.r_eff + base,
-                       r.m_eff ? r.m_eff + base : nullptr};
-    detail::evaluate_pair_block<Model>(c, dt, block, rb, n, h.from(base), next.from(base),
-                                       block_contact, block_loads, sum);
-    detail::store_pair_loads(block_loads, n, load + base, stores);
-  }
-#if defined(__AVX__)
-  if (stores == LoadStores::streamed) _mm_sfence();  // the records visible to any thread next
-#endif
-  return sum;
+  return detail::evaluate_pair_blocks<Model>(
+      [&c](std::size_t, std::size_t) -> const typename Model::Coefficients& { return c; }, dt, p, r,
+      pairs, h, next, load, begin, end, stores);
+}
+
+// The same with each pair's law set from `table`: the block's entries are copied by column first
+// (detail::BlockLaws), then the law loops run as for one law set. Out of line (it runs once per
+// chunk of pairs), so that the vectorisation check of tests/contact finds it by name.
+template <class Model>
+[[nodiscard, gnu::noinline]] PairBatchSummary evaluate_pairs(
+    const PairLawTable<Model>& table, double dt, const PairParticles& p, const PairRadii& r,
+    const PairIndex* pairs, const typename PairHistory<Model>::Read& h,
+    const typename PairHistory<Model>::Write& next, PackedPairLoad* load, std::size_t begin,
+    std::size_t end, LoadStores stores = LoadStores::cached) noexcept {
+  constexpr std::size_t fields = detail::coefficient_count<Model>;
+  alignas(64) double column[fields * detail::pair_block];
+  auto laws = [&](std::size_t base, std::size_t n) {
+    for (std::size_t m = 0; m < n; ++m) {
+      const auto a =
+          std::bit_cast<detail::CoefficientArray<Model>>(table.entries[table.pair_entry[base + m]]);
+      for (std::size_t f = 0; f < fields; ++f) column[f * detail::pair_block + m] = a[f];
+    }
+    return detail::BlockLaws<Model>{column};
+  };
+  return detail::evaluate_pair_blocks<Model>(laws, dt, p, r, pairs, h, next, load, begin, end,
+                                             stores);
 }
 
 }  // namespace vdem

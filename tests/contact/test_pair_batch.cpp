@@ -102,27 +102,51 @@ Out narrowed(const In& in) {
   return out;
 }
 
+// With `typed`, the kernel runs a table of law sets (PairLawTable), each pair its own entry: two
+// random law sets and one that compiles the model's tangential and rolling laws but runs none
+// (K^s = tan(phi) = 0, K^m = 0), as a type pair without them has; each pair is checked against
+// the composition with its own entry's parameters.
 template <class Model>
-void check_against_composition() {
+void check_against_composition(bool typed = false) {
   const std::size_t n_pairs = *rc::gen::inRange<std::size_t>(1, 3 * detail::pair_block + 7);
   const Scene s = random_scene(n_pairs);
-  const PaperModel::Params paper = random_params();
-  const auto prm = narrowed<Model, typename Model::Params>(paper);
+  std::vector<PaperModel::Params> paper{random_params()};
+  if (typed) {
+    paper.push_back(random_params());
+    PaperModel::Params inert = random_params();
+    inert.tangential = {0.0, 0.0};
+    inert.rolling.k_rolling = 0;
+    paper.push_back(inert);
+  }
+  const bool inert_entry_runs = typed && (Model::has_tangential || Model::has_rolling);
+  std::vector<typename Model::Params> entry;
+  std::vector<typename Model::Coefficients> coeff;
+  for (const auto& pp : paper) {
+    entry.push_back(narrowed<Model, typename Model::Params>(pp));
+    coeff.push_back(Model::prepare(entry.back()));
+  }
+  std::vector<std::uint16_t> pair_entry(n_pairs, 0);
+  if (typed)
+    for (auto& e : pair_entry) e = std::uint16_t(*rc::gen::inRange<int>(0, int(entry.size())));
   const double dt = uniform(1e-6, 1e-3);
   PairHistory<Model> history(n_pairs), next_history(n_pairs);
   std::vector<typename Model::History> h(n_pairs);
   for (std::size_t k = 0; k < n_pairs; ++k) {
     const double reach = s.radius[s.pairs[k].i] + s.radius[s.pairs[k].j];
-    h[k] =
-        narrowed<Model, typename Model::History>(random_history(paper, uniform(1e-4, 0.2) * reach));
+    PaperModel::History ph = random_history(paper[pair_entry[k]], uniform(1e-4, 0.2) * reach);
+    if (typed && pair_entry[k] == 2) ph.tangential.force = ph.rolling.moment = 0;  // never moved
+    h[k] = narrowed<Model, typename Model::History>(ph);
     history.set(k, h[k]);
     if constexpr (!dashpot<Model>)
       RC_ASSERT(history.get(k).normal.max_overlap == h[k].normal.max_overlap);
   }
   std::vector<PackedPairLoad> load(n_pairs, {-1.0, -1.0, -1.0, -1.0});
   const PairBatchSummary got =
-      evaluate_pairs<Model>(Model::prepare(prm), dt, s.view(), s.radii(), s.pairs.data(),
-                            history.read(), next_history.write(), load.data(), 0, n_pairs);
+      typed ? evaluate_pairs<Model>(PairLawTable<Model>{coeff.data(), pair_entry.data()}, dt,
+                                    s.view(), s.radii(), s.pairs.data(), history.read(),
+                                    next_history.write(), load.data(), 0, n_pairs)
+            : evaluate_pairs<Model>(coeff[0], dt, s.view(), s.radii(), s.pairs.data(),
+                                    history.read(), next_history.write(), load.data(), 0, n_pairs);
   std::vector<typename Model::History> next(n_pairs);
   for (std::size_t k = 0; k < n_pairs; ++k) next[k] = next_history.get(k);
   Dissipation want;
@@ -131,6 +155,13 @@ void check_against_composition() {
   double worst = 0;
   for (std::size_t k = 0; k < n_pairs; ++k) {
     const PairIndex q = s.pairs[k];
+    const auto& prm = entry[pair_entry[k]];
+    // The inert entry: no law beyond the normal one acts, exactly (the springs stay at 0 and
+    // their losses are 0: the spring's increment K dt v and its cap tan(phi) f_n are both 0).
+    if (inert_entry_runs && pair_entry[k] == 2) {
+      if constexpr (Model::has_tangential) RC_ASSERT(next_history.get(k).tangential.force == 0.0);
+      if constexpr (Model::has_rolling) RC_ASSERT(next_history.get(k).rolling.moment == 0.0);
+    }
     const auto g = disk_disk(s.disk(q.i), s.disk(q.j));
     const double l[4] = {load[k].fx, load[k].fy, load[k].torque_i, load[k].torque_j};
     if (!g.in_contact()) {
@@ -202,6 +233,16 @@ RC_GTEST_PROP(PairBatch, DashpotNoRollingModelMatchesTheComposedKernels, ()) {
 }
 RC_GTEST_PROP(PairBatch, DashpotFrictionlessModelMatchesTheComposedKernels, ()) {
   check_against_composition<DashpotFrictionlessModel>();
+}
+// A table of law sets, each pair its own (a type pair's), against the composition per pair.
+RC_GTEST_PROP(PairBatch, TypedPaperModelMatchesTheComposedKernelsPerPair, ()) {
+  check_against_composition<PaperModel>(true);
+}
+RC_GTEST_PROP(PairBatch, TypedNoRollingModelMatchesTheComposedKernelsPerPair, ()) {
+  check_against_composition<NoRollingModel>(true);
+}
+RC_GTEST_PROP(PairBatch, TypedDashpotModelMatchesTheComposedKernelsPerPair, ()) {
+  check_against_composition<DashpotModel>(true);
 }
 
 // The ledger switch touches only the bookkeeping: Model and Model::WithoutLedger write the same
