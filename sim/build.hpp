@@ -85,6 +85,13 @@ template <class PM, class WM>
   c.skin = s.skin > 0 ? s.skin : 0.4 * mean_radius;
   c.domain = Box{s.domain[0], s.domain[1], s.domain[2], s.domain[3]};
   c.max_overlap_ratio = s.max_overlap_fraction;
+  c.types = l.types;
+  for (std::size_t e = 0; e < l.pair_types.law.size(); ++e)
+    c.pair_types.push_back(params_for<PM>(l.pair_types.law[e], l.pair_types.runs[e]));
+  for (std::size_t e = 0; e < l.wall_types.law.size(); ++e)
+    c.wall_types.push_back(params_for<WM>(l.wall_types.law[e], l.wall_types.runs[e]));
+  for (std::size_t e = 0; e < l.punch_types.law.size(); ++e)
+    c.punch_types.push_back(params_for<WM>(l.punch_types.law[e], l.punch_types.runs[e]));
   return c;
 }
 template <class PM, class WM>

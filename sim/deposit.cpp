@@ -192,6 +192,14 @@ std::string deposition_key(const Scene& s, const SceneModel& m) {
      << ' ' << d.speed_tolerance << ' ' << d.check_every << ';';
   law(m.deposition.pairs, true);
   law(m.deposition.walls, s.rolling_at_walls);
+  // Law sets by type, when the scene has them (a scene without keeps its key).
+  const auto table = [&](const char* name, const TypeTable& t, bool rolling) {
+    if (t.empty()) return;
+    os << name << ';';
+    for (const ContactLaw& l : t.law) law(l, rolling);
+  };
+  table("type_pairs", m.deposition.pair_types, true);
+  table("type_walls", m.deposition.wall_types, s.rolling_at_walls);
   char buf[17];
   std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(fnv1a(os.str())));
   return buf;

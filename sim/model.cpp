@@ -16,11 +16,46 @@ double Material::inertia(double r) const noexcept {
   return (mass_model == MassModel::disk ? 0.5 : 0.4) * mass(r) * r * r;
 }
 
+namespace {
+
+// A side's table from its law set and the scene's entries for it (none: an empty table), and
+// what the side then runs: every law an entry runs.
+TypeTable type_table(const ContactLaw& side, const std::vector<TypeLaw>& entries, bool pair,
+                     std::size_t types, bool rolling_allowed, TypeLawsOf of, SideLaws& runs) {
+  TypeTable t;
+  if (of == TypeLawsOf::none || entries.empty()) return t;
+  t.law.assign(pair ? types * types : types, side);
+  for (const TypeLaw& e : entries) {
+    const ContactLaw& l = of == TypeLawsOf::run ? e.law : e.deposition;
+    const auto [a, b] = e.types;
+    if (pair)
+      t.law[a * types + b] = t.law[b * types + a] = l;
+    else
+      t.law[a] = l;
+  }
+  for (const ContactLaw& l : t.law) {
+    t.runs.push_back(side_laws(l, rolling_allowed));
+    runs.sliding |= t.runs.back().sliding;
+    runs.rolling |= t.runs.back().rolling;
+  }
+  return t;
+}
+
+}  // namespace
+
 PhaseLaws phase_laws(const Scene& s, const ContactLaw& pairs, const ContactLaw& walls,
-                     const ContactLaw& punch, bool has_punch, double dt) {
-  PhaseLaws l{pairs, walls, punch, {}, dt};
+                     const ContactLaw& punch, bool has_punch, double dt, TypeLawsOf of) {
+  PhaseLaws l;
+  l.pairs = pairs, l.walls = walls, l.punch = punch, l.dt = dt;
   l.sides = {side_laws(pairs, true), side_laws(walls, s.rolling_at_walls),
              side_laws(punch, s.rolling_at_walls), has_punch};
+  l.types = particle_types(s).size();
+  l.pair_types = type_table(pairs, s.type_pairs, true, l.types, true, of, l.sides.pairs);
+  l.wall_types =
+      type_table(walls, s.type_walls, false, l.types, s.rolling_at_walls, of, l.sides.walls);
+  // The deposition has no punch: its walls' law stands in for it, by type too.
+  l.punch_types = type_table(punch, of == TypeLawsOf::deposition ? s.type_walls : s.type_punch,
+                             false, l.types, s.rolling_at_walls, of, l.sides.punch);
   return l;
 }
 
@@ -34,11 +69,11 @@ SceneModel resolve_model(const Scene& s) {
     m.materials.push_back({t.name, t.mass_model, rho, t.thickness});
   }
   m.run = phase_laws(s, s.particle_particle, s.particle_wall, s.particle_punch, s.punch.has_value(),
-                     s.dt);
+                     s.dt, TypeLawsOf::run);
   const ContactLaw& dep_walls = s.deposition.particle_wall.value_or(s.particle_wall);
-  m.deposition =
-      phase_laws(s, s.deposition.particle_particle.value_or(s.particle_particle), dep_walls,
-                 dep_walls, false, s.deposition.dt > 0 ? s.deposition.dt : s.dt);
+  m.deposition = phase_laws(s, s.deposition.particle_particle.value_or(s.particle_particle),
+                            dep_walls, dep_walls, false,
+                            s.deposition.dt > 0 ? s.deposition.dt : s.dt, TypeLawsOf::deposition);
   return m;
 }
 

@@ -30,6 +30,7 @@ struct SideLaws {
   bool sliding = false;  // Coulomb-capped tangential spring: friction > 0
   bool rolling = false;  // rolling-resistance spring: K^m > 0 (and, at walls and punch,
                          // rolling_at_walls)
+  bool operator==(const SideLaws&) const = default;
 };
 // Each side's laws from its own parameters: a side never loses a mechanism because another lacks
 // it. Walls share one law set; the punch has its own.
@@ -41,15 +42,30 @@ struct SceneLaws {
   return {l.normal_law, l.friction > 0, rolling_allowed && l.k_rolling > 0};
 }
 
+// One side's law sets by particle type, and the laws each runs: per pair of types (types x types,
+// row-major, symmetric) for particle pairs, per type at the walls or the punch. Empty: the side's
+// one law set for every type.
+struct TypeTable {
+  std::vector<ContactLaw> law;
+  std::vector<SideLaws> runs;
+  [[nodiscard]] bool empty() const noexcept { return law.empty(); }
+};
+
 // The contact laws of one phase (the deposition or the punch run): each side's law set, the laws
-// each side runs, and the phase's time step.
+// each side runs (with type tables: every law some entry runs), and the phase's time step.
 struct PhaseLaws {
   ContactLaw pairs, walls, punch;
   SceneLaws sides;
   double dt = 0;  // [T]
+  std::size_t types = 1;
+  TypeTable pair_types, wall_types, punch_types;  // [[contact.type_*]] over pairs, walls, punch
 };
+// Which of a TypeLaw's law sets a phase takes: none (the laws given, for every type), the run's or
+// the deposition's.
+enum class TypeLawsOf { none, run, deposition };
 [[nodiscard]] PhaseLaws phase_laws(const Scene& s, const ContactLaw& pairs, const ContactLaw& walls,
-                                   const ContactLaw& punch, bool has_punch, double dt);
+                                   const ContactLaw& punch, bool has_punch, double dt,
+                                   TypeLawsOf of = TypeLawsOf::none);
 
 struct SceneModel {
   std::vector<Material> materials;  // index = particle type

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <span>
 #include <sstream>
 #include <string>
@@ -34,8 +35,32 @@ class PairContacts {
   // smaller sizes unchanged (docs/performance.md).
   static constexpr std::size_t stream_loads_above = std::size_t{1} << 17;
 
-  PairContacts(double skin, const typename PairModel::Params& params)
-      : nb_(skin), coeff_(PairModel::prepare(params)) {}
+  using Coefficients = typename PairModel::Coefficients;
+
+  // `params` for every pair, or with `type_params` (types x types, row-major, symmetric) each
+  // pair's law set from its particles' types. A table of one distinct law set runs as `params`
+  // does (the kernel for one law set, bitwise); otherwise each list build lays out the entry of
+  // every pair beside its radii and the kernel reads its law set from the table.
+  PairContacts(double skin, const typename PairModel::Params& params,
+               std::span<const typename PairModel::Params> type_params = {}, std::size_t types = 1)
+      : nb_(skin), coeff_(PairModel::prepare(params)), types_(types) {
+    for (const auto& tp : type_params) {
+      const Coefficients c = PairModel::prepare(tp);
+      // Law sets of the same bits are the same entry (Coefficients hold doubles only).
+      std::size_t e = 0;
+      while (e < entries_.size() && std::memcmp(&entries_[e], &c, sizeof c) != 0) ++e;
+      if (e == entries_.size()) entries_.push_back(c);
+      type_entry_.push_back(std::uint16_t(e));
+    }
+    if (entries_.size() == 1) coeff_ = entries_.front();
+    if (entries_.size() <= 1) entries_.clear(), type_entry_.clear();
+  }
+  // Whether pairs of different types run different law sets.
+  [[nodiscard]] bool typed() const noexcept { return !entries_.empty(); }
+  // The law set of pair k of the current list.
+  [[nodiscard]] const Coefficients& coefficients(std::size_t k) const noexcept {
+    return typed() ? entries_[pair_entry_[k]] : coeff_;
+  }
 
   [[nodiscard]] std::span<const PairIndex> pairs() const noexcept { return nb_.pairs(); }
   [[nodiscard]] const VerletNeighbors& neighbors() const noexcept { return nb_; }
@@ -71,6 +96,13 @@ class PairContacts {
     pair_radii(p.radius.data(), pairs.data(), pairs.size(), ri_, rj_, r_eff_);
     if constexpr (needs_effective_mass<typename PairModel::NormalLaw>)
       pair_masses(p.mass.data(), pairs.data(), pairs.size(), m_eff_);
+    if (typed()) {
+      resize_reusing(pair_entry_, pairs.size());
+      for (std::size_t k = 0; k < pairs.size(); ++k)
+        pair_entry_[k] = p.type.empty()
+                             ? type_entry_[0]
+                             : type_entry_[p.type[pairs[k].i] * types_ + p.type[pairs[k].j]];
+    }
     if (!adjacency_.build(pairs.data(), pairs.size(), p.size()))
       throw Error("internal: the neighbour list is not sorted by (i, j)");
     return res;
@@ -82,11 +114,17 @@ class PairContacts {
   void evaluate_chunk(std::size_t ch, const ParticleState& s, double dt) noexcept {
     const auto pairs = nb_.pairs();
     const std::size_t np = pairs.size();
-    chunk_summary_[ch] =
-        evaluate_pairs<PairModel>(coeff_, dt, PairParticles{s.packed.data(), s.p.omega.data()},
-                                  PairRadii{ri_.data(), rj_.data(), r_eff_.data(), m_eff_.data()},
-                                  pairs.data(), history_.read(), next_.write(), loads_.data(),
-                                  ch * chunk, std::min(np, (ch + 1) * chunk), load_stores_);
+    const PairParticles particles{s.packed.data(), s.p.omega.data()};
+    const PairRadii radii{ri_.data(), rj_.data(), r_eff_.data(), m_eff_.data()};
+    const std::size_t begin = ch * chunk, end = std::min(np, (ch + 1) * chunk);
+    if (typed())
+      chunk_summary_[ch] = evaluate_pairs<PairModel>(
+          PairLawTable<PairModel>{entries_.data(), pair_entry_.data()}, dt, particles, radii,
+          pairs.data(), history_.read(), next_.write(), loads_.data(), begin, end, load_stores_);
+    else
+      chunk_summary_[ch] =
+          evaluate_pairs<PairModel>(coeff_, dt, particles, radii, pairs.data(), history_.read(),
+                                    next_.write(), loads_.data(), begin, end, load_stores_);
   }
   // The pair loads (and weights) of particles [first, last) into their totals; false if one is
   // not finite.
@@ -111,6 +149,10 @@ class PairContacts {
   // disk_disk, R* from the per-pair table.
   template <class Add>
   void add_stored_energy(const Particles& p, Add&& add) const {
+    if (typed()) {
+      add_typed_stored_energy(p, add);
+      return;
+    }
     const auto pairs = nb_.pairs();
     for (std::size_t k = 0; k < pairs.size(); ++k) {
       const std::uint32_t i = pairs[k].i, j = pairs[k].j;
@@ -119,6 +161,21 @@ class PairContacts {
       const double dist2 = dx * dx + dy * dy;
       if (dist2 < reach * reach && dist2 > 0)
         add(PairModel::stored_energy(coeff_, history_.get(k), reach - std::sqrt(dist2), r_eff_[k]));
+    }
+  }
+  // The same with each pair's law set. Out of line: the untyped sums above keep the code (and
+  // the bits: the compiler's fused multiply-adds of the sum) they had without types.
+  template <class Add>
+  [[gnu::noinline]] void add_typed_stored_energy(const Particles& p, Add& add) const {
+    const auto pairs = nb_.pairs();
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
+      const std::uint32_t i = pairs[k].i, j = pairs[k].j;
+      const double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j];
+      const double reach = ri_[k] + rj_[k];
+      const double dist2 = dx * dx + dy * dy;
+      if (dist2 < reach * reach && dist2 > 0)
+        add(PairModel::stored_energy(coefficients(k), history_.get(k), reach - std::sqrt(dist2),
+                                     r_eff_[k]));
     }
   }
 
@@ -161,7 +218,11 @@ class PairContacts {
   std::vector<double> ri_, rj_, r_eff_;          // per pair: PairRadii
   std::vector<double> m_eff_;                    // per pair, for a law that needs m*
   PairAdjacency adjacency_;                      // which pairs each particle gathers
-  typename PairModel::Coefficients coeff_;
+  Coefficients coeff_;                           // the law set of every pair (untyped)
+  std::size_t types_ = 1;                        // of the table below
+  std::vector<Coefficients> entries_;            // typed: the distinct law sets
+  std::vector<std::uint16_t> type_entry_;        // typed: per pair of types, index into entries_
+  std::vector<std::uint16_t> pair_entry_;        // typed: per pair of the list, index into entries_
   std::vector<PairBatchSummary> chunk_summary_;
 };
 

@@ -27,10 +27,14 @@ template <class WallModel>
 class RigidSides {
  public:
   using History = typename WallModel::History;
+  using Coefficients = typename WallModel::Coefficients;
   struct Laws {
     typename WallModel::Params wall, punch;
     double dt = 0;                   // [T]
     double max_overlap_ratio = 0.5;  // runaway guard: overlap / R
+    // Per particle type (empty: wall and punch for every type): a disk's contacts with the walls
+    // and with the punch run its type's law set.
+    std::vector<typename WallModel::Params> wall_types, punch_types;
   };
   struct WallCandidate {
     std::uint32_t particle;
@@ -62,8 +66,8 @@ class RigidSides {
       : walls_(std::move(walls)),
         punch_(punch),
         laws_(laws),
-        wall_coeff_(WallModel::prepare(laws.wall)),
-        punch_coeff_(WallModel::prepare(laws.punch)) {}
+        wall_coeff_(per_type(laws.wall, laws.wall_types)),
+        punch_coeff_(per_type(laws.punch, laws.punch_types)) {}
 
   [[nodiscard]] const std::vector<HalfPlane>& walls() const noexcept { return walls_; }
   [[nodiscard]] const std::optional<PunchBody>& punch() const noexcept { return punch_; }
@@ -168,7 +172,7 @@ class RigidSides {
       for (std::size_t c = r.wall_begin; c < r.wall_end; ++c, ++place) {
         const std::size_t k = wall_cand_[c].particle;
         const std::uint32_t w = wall_cand_[c].wall;
-        contact(p, at, k, disk_half_plane(disk_of(p, k), walls_[w]), laws_.wall, wall_coeff_,
+        contact(p, at, k, disk_half_plane(disk_of(p, k), walls_[w]), law_of(wall_coeff_, p, k),
                 wall_history_[c], wall_next_[c], wall_load_[c], wall_dissipated_[c],
                 -1 - std::int64_t(w));
       }
@@ -179,7 +183,7 @@ class RigidSides {
       place = wall_cand_.size() + r.punch_begin;
       for (std::size_t c = r.punch_begin; c < r.punch_end; ++c, ++place) {
         const std::size_t k = punch_cand_[c];
-        contact(p, at, k, disk_convex_polygon(disk_of(p, k), v, motion), laws_.punch, punch_coeff_,
+        contact(p, at, k, disk_convex_polygon(disk_of(p, k), v, motion), law_of(punch_coeff_, p, k),
                 punch_history_[c], punch_next_[c], punch_load_[c], punch_dissipated_[c], punch_tag);
       }
     } catch (...) {
@@ -270,10 +274,12 @@ class RigidSides {
     visit_touching(
         p, t,
         [&](std::size_t c, const ContactKinematics& g) {
-          add(WallModel::stored_energy(wall_coeff_, wall_history_[c], g.overlap, g.r_eff));
+          add(WallModel::stored_energy(law_of(wall_coeff_, p, wall_cand_[c].particle),
+                                       wall_history_[c], g.overlap, g.r_eff));
         },
         [&](std::size_t c, const ContactKinematics& g) {
-          add(WallModel::stored_energy(punch_coeff_, punch_history_[c], g.overlap, g.r_eff));
+          add(WallModel::stored_energy(law_of(punch_coeff_, p, punch_cand_[c]), punch_history_[c],
+                                       g.overlap, g.r_eff));
         });
   }
 
@@ -294,13 +300,12 @@ class RigidSides {
   // One side contact of particle k.
   template <class Geometry>
   void contact(const Particles& p, EvaluationPlace at, std::size_t k, const Geometry& g,
-               const typename WallModel::Params& prm, const typename WallModel::Coefficients& coeff,
-               const History& h, History& next, Load& load, Dissipation& dissipated,
-               std::int64_t tag) const {
+               const Coefficients& coeff, const History& h, History& next, Load& load,
+               Dissipation& dissipated, std::int64_t tag) const {
     if constexpr (WallModel::books_losses) dissipated = {};
     if (!g.in_contact()) {
       if constexpr (WallModel::books_losses)
-        if (!WallModel::is_fresh(h)) release(prm, h, p.radius[k], dissipated);
+        if (!WallModel::is_fresh(h)) release(coeff, h, p.radius[k], dissipated);
       next = {};
       load = {};
       if (g.is_error()) fail_contact(p, at, std::int64_t(k), tag, to_string(g.status));
@@ -320,12 +325,26 @@ class RigidSides {
   }
 
   // Energy a contact held when it opens is lost with its history: count it as dissipated.
-  static void release(const typename WallModel::Params& prm, const History& h, double r_eff,
+  static void release(const Coefficients& c, const History& h, double r_eff,
                       Dissipation& d) noexcept {
     if constexpr (WallModel::has_tangential)
-      d.sliding += WallModel::TangentialLaw::stored_energy(prm.tangential, h.tangential);
+      d.sliding += WallModel::TangentialLaw::stored_energy(c.tangential, h.tangential);
     if constexpr (WallModel::has_rolling)
-      d.rolling += WallModel::RollingLaw::stored_energy(prm.rolling, h.rolling, r_eff);
+      d.rolling += WallModel::RollingLaw::stored_energy(c.rolling, h.rolling, r_eff);
+  }
+
+  // The side's law set per type: one for every type, or the table's.
+  [[nodiscard]] static std::vector<Coefficients> per_type(
+      const typename WallModel::Params& all, const std::vector<typename WallModel::Params>& types) {
+    std::vector<Coefficients> c;
+    if (types.empty()) c.push_back(WallModel::prepare(all));
+    for (const auto& t : types) c.push_back(WallModel::prepare(t));
+    return c;
+  }
+  // The law set of particle k's contacts with a side.
+  [[nodiscard]] static const Coefficients& law_of(const std::vector<Coefficients>& side,
+                                                  const Particles& p, std::size_t k) noexcept {
+    return side.size() == 1 || p.type.empty() ? side.front() : side[p.type[k]];
   }
 
   History find_wall_history(std::uint32_t k, std::uint32_t w) const {
@@ -347,7 +366,7 @@ class RigidSides {
   std::vector<HalfPlane> walls_;
   std::optional<PunchBody> punch_;
   Laws laws_;
-  typename WallModel::Coefficients wall_coeff_, punch_coeff_;
+  std::vector<Coefficients> wall_coeff_, punch_coeff_;  // per type, or one for every type
   std::vector<WallCandidate> wall_cand_;
   std::vector<History> wall_history_, wall_next_;
   std::vector<Load> wall_load_;

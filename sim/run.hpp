@@ -54,6 +54,10 @@ struct StabilityReport {
   CriticalDt punch;                   // disk-punch (when the scene has a punch)
   SceneLaws laws;                     // which laws run on which side: the modes the table lists
   double contacts_per_particle = 6;
+  // The types each row was taken from: the pair of types (a <= b) with the smallest dense limit,
+  // and the type with the smallest limit at the walls and at the punch.
+  std::array<std::uint32_t, 2> pair_types{};
+  std::uint32_t wall_type = 0, punch_type = 0;
   [[nodiscard]] double limit() const noexcept { return pair_dense.min(); }
 };
 
@@ -68,8 +72,10 @@ struct StabilityReport {
                                         std::string* packing_used = nullptr);
 // Mass and inertia of every particle from its radius and its type's material.
 void set_masses(Particles& p, const Scene& s);
-// The critical time steps of particles p under one phase's laws (the smallest disk of each
-// type; the type with the smallest dense limit is reported); the Scene form: the run's laws.
+// The critical time steps of particles p under one phase's laws: the smallest disk of each type,
+// each pair of types with its own law set (the pair with the smallest dense limit is reported)
+// and each type at the walls and the punch with its own (the smallest reported); the Scene form:
+// the run's laws.
 [[nodiscard]] StabilityReport stability_report(const Particles& p, const PhaseLaws& laws);
 [[nodiscard]] StabilityReport stability_report(const Scene& s, const Particles& p);
 [[nodiscard]] std::string format_stability(const StabilityReport& r, double dt, double safety);

@@ -22,6 +22,28 @@ void write_law(h5::File& f, const std::string& obj, const std::string& pre, cons
   f.attribute(obj, pre + "rolling_lever_fixed", l.rolling_lever_fixed);
 }
 
+// A side's law sets by type, one array per key (pairs: types x types, row-major), beside the
+// side's own law set; nothing for a side without [[contact.type_*]] entries.
+void write_table(h5::File& f, const std::string& obj, const std::string& pre, const TypeTable& t) {
+  if (t.empty()) return;
+  auto column = [&](const std::string& key, double ContactLaw::*field) {
+    std::vector<double> v;
+    for (const ContactLaw& l : t.law) v.push_back(l.*field);
+    f.attribute(obj, pre + key, v);
+  };
+  column("k_normal", &ContactLaw::k_normal);
+  if (t.law.front().normal_law == NormalLawKind::linear_dashpot)
+    column("restitution", &ContactLaw::restitution);
+  else
+    column("unload_ratio", &ContactLaw::unload_ratio);
+  column("k_tangential", &ContactLaw::k_tangential);
+  column("friction", &ContactLaw::friction);
+  column("k_rolling", &ContactLaw::k_rolling);
+  column("rolling_friction", &ContactLaw::rolling_friction);
+  column("rolling_lever_scale", &ContactLaw::rolling_lever_scale);
+  column("rolling_lever_fixed", &ContactLaw::rolling_lever_fixed);
+}
+
 }  // namespace
 
 void run_detail::write_run_header(h5::File& file, const Scene& s, const SceneModel& m,
@@ -59,6 +81,9 @@ void run_detail::write_run_header(h5::File& file, const Scene& s, const SceneMod
   write_law(file, "/parameters", "pp_", m.run.pairs);
   write_law(file, "/parameters", "pw_", m.run.walls);
   write_law(file, "/parameters", "punch_", m.run.punch);
+  write_table(file, "/parameters", "pp_types_", m.run.pair_types);
+  write_table(file, "/parameters", "pw_types_", m.run.wall_types);
+  write_table(file, "/parameters", "punch_types_", m.run.punch_types);
   file.attribute("/parameters", "vdem_version", std::string(version()));
   h5::Geometry geo;
   geo.box_left = s.domain[0];

@@ -92,6 +92,69 @@ ContactLaw read_law(Table t, const ContactLaw* defaults) {
   return c;
 }
 
+// The entries of one [[contact.type_*]] array: `pair` (types = [a, b]) or one type (type = a),
+// each read over the side's run law and its deposition law. Every type must be a scene type, and
+// no pair or type may come twice ([a, b] and [b, a] are one pair).
+std::vector<TypeLaw> read_type_laws(const toml::array* list, const std::string& key, bool pair,
+                                    const Scene& s, const ContactLaw& run_base,
+                                    const ContactLaw& deposition_base) {
+  std::vector<TypeLaw> out;
+  if (!list) return out;
+  std::vector<std::string> names;
+  for (const ParticleType& t : particle_types(s)) names.push_back(t.name);
+  std::string one_of = "(one of";
+  for (const auto& n : names) one_of += " \"" + n + "\"";
+  one_of += ")";
+  auto index = [&](const std::string& n) {
+    return std::uint32_t(std::find(names.begin(), names.end(), n) - names.begin());
+  };
+  std::size_t k = 0;
+  for (const auto& e : *list) {
+    const std::string prefix = "contact." + key + "[" + std::to_string(k++) + "]";
+    Table t(*e.as_table(), prefix, s.file);
+    TypeLaw tl;
+    const char* tkey = pair ? "types" : "type";
+    const toml::node* n = t.node(tkey);
+    const std::string expected =
+        pair ? "an array of two type names " + one_of : "a type name " + one_of;
+    if (!n) t.fail(tkey, nullptr, expected);
+    if (pair) {
+      const toml::array* a = n->as_array();
+      if (!a || a->size() != 2) t.fail(tkey, n, expected);
+      for (std::size_t i = 0; i < 2; ++i) {
+        const auto name = a->get(i)->value_exact<std::string>();
+        if (!name || index(*name) == names.size()) t.fail(tkey, n, expected);
+        tl.types[i] = index(*name);
+      }
+      if (tl.types[0] > tl.types[1]) std::swap(tl.types[0], tl.types[1]);
+    } else {
+      const auto name = n->value_exact<std::string>();
+      if (!name || index(*name) == names.size()) t.fail(tkey, n, expected);
+      tl.types = {index(*name), index(*name)};
+    }
+    for (std::size_t before = 0; before < out.size(); ++before)
+      if (out[before].types == tl.types)
+        t.fail(tkey, n,
+               std::string(pair ? "a type pair" : "a type") + " no other [[contact." + key +
+                   "]] entry gives (contact." + key + "[" + std::to_string(before) + "] gives it" +
+                   (pair ? "; [a, b] and [b, a] are one pair)" : ")"));
+    // One normal law per scene: an entry may not change it.
+    if (const toml::node* nl = t.has("normal_law") ? t.table().get("normal_law") : nullptr)
+      if (auto v = nl->value_exact<std::string>();
+          v && *v != (run_base.normal_law == NormalLawKind::linear_dashpot ? "linear_dashpot"
+                                                                           : "walton_braun"))
+        t.fail("normal_law", nl,
+               std::string("the normal law of contact.particle_particle (\"") +
+                   (run_base.normal_law == NormalLawKind::linear_dashpot ? "linear_dashpot"
+                                                                         : "walton_braun") +
+                   "\"): one normal law for every contact of a scene");
+    tl.law = read_law(t, &run_base);
+    tl.deposition = read_law(t, &deposition_base);
+    out.push_back(tl);
+  }
+  return out;
+}
+
 }  // namespace
 
 const char* to_string(IntegratorKind k) {
@@ -191,7 +254,9 @@ Scene scene_from_table(const toml::table& root, const std::string& file_label) {
     s.punch = pu;
   }
 
-  // [contact.*]
+  // [contact.*]; the type entries are read once the deposition's laws (their other base) are.
+  const toml::array *type_pair_list = nullptr, *type_wall_list = nullptr,
+                    *type_punch_list = nullptr;
   {
     auto c = top.sub("contact");
     if (!c) top.fail("contact", nullptr, "a [contact.particle_particle] table");
@@ -207,6 +272,12 @@ Scene scene_from_table(const toml::table& root, const std::string& file_label) {
                            : s.particle_wall;
     same_normal_law(*c, s.particle_particle, s.particle_wall, "particle_wall");
     same_normal_law(*c, s.particle_particle, s.particle_punch, "particle_punch");
+    type_pair_list = c->array_of_tables("type_pair");
+    type_wall_list = c->array_of_tables("type_wall");
+    type_punch_list = c->array_of_tables("type_punch");
+    if (type_punch_list && !type_punch_list->empty() && !s.punch)
+      c->fail("type_punch", c->node("type_punch"),
+              "a [punch] for [[contact.type_punch]] to act on");
     c->finish();
   }
 
@@ -272,6 +343,15 @@ Scene scene_from_table(const toml::table& root, const std::string& file_label) {
     if (dep.particle_wall)
       same_normal_law(*d, s.particle_particle, *dep.particle_wall, "particle_wall");
     d->finish();
+  }
+  {
+    const ContactLaw& dep_walls = s.deposition.particle_wall.value_or(s.particle_wall);
+    s.type_pairs = read_type_laws(type_pair_list, "type_pair", true, s, s.particle_particle,
+                                  s.deposition.particle_particle.value_or(s.particle_particle));
+    s.type_walls =
+        read_type_laws(type_wall_list, "type_wall", false, s, s.particle_wall, dep_walls);
+    s.type_punch =
+        read_type_laws(type_punch_list, "type_punch", false, s, s.particle_punch, dep_walls);
   }
   if (auto o = top.sub("output")) {
     Output& out = s.output;

@@ -70,6 +70,14 @@ struct ContactLaw {
   double rolling_lever_fixed = 0;  // [L]
 };
 
+// A law set for particles of given types ([[contact.type_pair]], [[contact.type_wall]],
+// [[contact.type_punch]]): the keys it gives override the side's law set, the rest inherited.
+struct TypeLaw {
+  std::array<std::uint32_t, 2> types{};  // a <= b of a type pair; at a wall or the punch: types[0]
+  ContactLaw law;                        // over the run's law set of the side
+  ContactLaw deposition;                 // the same keys over the deposition's
+};
+
 struct Wall {  // a half-plane: material beyond the line, `normal` points into the domain
   std::array<double, 2> point{};   // [L]
   std::array<double, 2> normal{};  // [-] unit
@@ -130,6 +138,8 @@ struct Scene {
   ContactLaw particle_wall;
   ContactLaw particle_punch;
   bool rolling_at_walls = false;  // docs/physics.md; default off
+  // Law sets per pair of types and per type at the walls and the punch; unset: the side's.
+  std::vector<TypeLaw> type_pairs, type_walls, type_punch;
   // time
   IntegratorKind integrator = IntegratorKind::velocity_verlet;
   double dt = 0;                   // [T]

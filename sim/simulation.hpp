@@ -77,14 +77,20 @@ class Simulation {
     Box domain{};
     double local_damping = 0;        // Cundall local damping [-], 0 = off (deposition only)
     double max_overlap_ratio = 0.5;  // runaway guard: overlap / smaller radius
+    // Law sets per particle type (empty: pair, wall and punch for every type): pair_types has
+    // types x types entries (row-major, symmetric), wall_types and punch_types one per type.
+    std::size_t types = 1;
+    std::vector<typename PairModel::Params> pair_types;
+    std::vector<typename WallModel::Params> wall_types, punch_types;
   };
   static constexpr std::int64_t punch_record = vdem::punch_record;  // ContactHistory::b
 
   Simulation(Particles p, std::vector<HalfPlane> walls, std::optional<PunchBody> punch, Config c)
       : state_(std::move(p), c.gravity),
         c_(c),
-        pairs_(c.skin, c.pair),
-        sides_(std::move(walls), punch, {c.wall, c.punch, c.dt, c.max_overlap_ratio}) {}
+        pairs_(c.skin, c.pair, c.pair_types, c.types),
+        sides_(std::move(walls), punch,
+               {c.wall, c.punch, c.dt, c.max_overlap_ratio, c.wall_types, c.punch_types}) {}
 
   // --- MechanicalSystem ---------------------------------------------------------------------
   [[nodiscard]] std::array<DofBlock, 3> dof_blocks() noexcept { return state_.dof_blocks(); }

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <limits>
 #include <sstream>
+#include <utility>
 
 #include "error.hpp"
 #include "run_parts.hpp"
@@ -32,23 +33,44 @@ StabilityReport stability_report(const Particles& p, const PhaseLaws& laws) {
     k.rolling_lever = l.rolling_lever_scale * r_eff + l.rolling_lever_fixed;
     return k;
   };
-  // Each type's smallest disk against its like (the lightest pair of the type) and the walls;
-  // the report keeps the type whose dense limit is the smallest.
-  bool first = true;
-  for (const std::size_t k : smallest) {
-    if (k == p.size()) continue;  // a type no particle has
-    const double rmin = p.radius[k], im = p.inv_mass[k], ii = p.inv_inertia[k];
-    StabilityReport t;
-    t.laws = r.laws;
-    const PairInertia pair{im, im, ii, ii, rmin, rmin};
-    t.pair = critical_dt(stiff(laws.pairs, rmin / 2, r.laws.pairs), pair);
-    t.pair_dense =
-        critical_dt(stiff(laws.pairs, rmin / 2, r.laws.pairs), pair, t.contacts_per_particle);
-    const PairInertia wall{im, 0, ii, 0, rmin, 0};
-    t.wall = critical_dt(stiff(laws.walls, rmin, r.laws.walls), wall);
-    if (r.laws.has_punch) t.punch = critical_dt(stiff(laws.punch, rmin, r.laws.punch), wall);
-    if (first || t.limit() < r.limit()) r = t;
-    first = false;
+  // Every pair of types present, their smallest disks (the lightest pair of the two) with the
+  // pair's own law set; every type at the walls and the punch with its own.
+  const std::size_t n = laws.types;
+  auto entry = [](const TypeTable& t, std::size_t e, const ContactLaw& side_law,
+                  const SideLaws& side) {
+    return t.empty() ? std::pair<const ContactLaw&, const SideLaws&>{side_law, side}
+                     : std::pair<const ContactLaw&, const SideLaws&>{t.law[e], t.runs[e]};
+  };
+  bool first = true, first_type = true;
+  for (std::size_t a = 0; a < smallest.size(); ++a) {
+    if (smallest[a] == p.size()) continue;  // a type no particle has
+    const std::size_t ka = smallest[a];
+    const double ra = p.radius[ka], ima = p.inv_mass[ka], iia = p.inv_inertia[ka];
+    for (std::size_t b = a; b < smallest.size(); ++b) {
+      if (smallest[b] == p.size()) continue;
+      const std::size_t kb = smallest[b];
+      const double rb = p.radius[kb];
+      const PairInertia pair{ima, p.inv_mass[kb], iia, p.inv_inertia[kb], ra, rb};
+      const auto [law, side] = entry(laws.pair_types, a * n + b, laws.pairs, r.laws.pairs);
+      const PairStiffness k = stiff(law, ra * rb / (ra + rb), side);
+      const CriticalDt dense = critical_dt(k, pair, r.contacts_per_particle);
+      if (first || dense.min() < r.pair_dense.min()) {
+        r.pair = critical_dt(k, pair);
+        r.pair_dense = dense;
+        r.pair_types = {std::uint32_t(a), std::uint32_t(b)};
+      }
+      first = false;
+    }
+    const PairInertia wall{ima, 0, iia, 0, ra, 0};
+    const auto [wlaw, wside] = entry(laws.wall_types, a, laws.walls, r.laws.walls);
+    const CriticalDt w = critical_dt(stiff(wlaw, ra, wside), wall);
+    if (first_type || w.min() < r.wall.min()) r.wall = w, r.wall_type = std::uint32_t(a);
+    if (r.laws.has_punch) {
+      const auto [plaw, pside] = entry(laws.punch_types, a, laws.punch, r.laws.punch);
+      const CriticalDt u = critical_dt(stiff(plaw, ra, pside), wall);
+      if (first_type || u.min() < r.punch.min()) r.punch = u, r.punch_type = std::uint32_t(a);
+    }
+    first_type = false;
   }
   return r;
 }

@@ -113,4 +113,87 @@ TEST_F(BadInput, PackingWithSeveralTypes) {
   expect_all(load_error(t), {"particles.types", "one type with particles.packing"});
 }
 
+// The typed scene with law sets per type ([[contact.type_*]] entries) before [run].
+std::string with_type_laws(const std::string& entries) {
+  return replace_line(typed(), "[run]", entries + "[run]");
+}
+const std::string kHeavyPair =
+    "[[contact.type_pair]]\ntypes = [\"light\", \"heavy\"]\nk_normal = 6000.0\n";
+
+TEST_F(BadInput, TypeLawsSceneRuns) {  // the positive control of the cases below
+  const std::string p =
+      write("scene.toml", with_type_laws(kHeavyPair + "[[contact.type_wall]]\ntype = \"heavy\"\n"
+                                                      "unload_ratio = 5.0\n"));
+  const auto r = run_cli({"run", p, "--out", path("out")});
+  EXPECT_EQ(r.status, 0) << r.output;
+}
+
+TEST_F(BadInput, TypePairWithUnknownType) {
+  const std::string text =
+      with_type_laws("[[contact.type_pair]]\ntypes = [\"light\", \"hevy\"]\nk_normal = 6000.0\n");
+  expect_all(load_error(text), {at(path("scene.toml"), text, "types = [\"light\", \"hevy\"]"),
+                                "contact.type_pair[0].types", "hevy",
+                                "an array of two type names (one of \"light\" \"heavy\")"});
+  expect_all(run_bad(text).output, {"contact.type_pair[0].types"});
+}
+
+TEST_F(BadInput, TypePairNotTwoNames) {
+  const std::string text =
+      with_type_laws("[[contact.type_pair]]\ntypes = [\"light\"]\nk_normal = 6000.0\n");
+  expect_all(load_error(text), {"contact.type_pair[0].types", "an array of two type names"});
+  const std::string missing = with_type_laws("[[contact.type_pair]]\nk_normal = 6000.0\n");
+  expect_all(load_error(missing),
+             {"contact.type_pair[0].types is missing", "an array of two type names"});
+}
+
+// [a, b] and [b, a] are one pair: given twice is an error, not a silent override.
+TEST_F(BadInput, TypePairGivenTwiceInEitherOrder) {
+  const std::string text = with_type_laws(
+      kHeavyPair + "[[contact.type_pair]]\ntypes = [\"heavy\", \"light\"]\nk_normal = 7000.0\n");
+  expect_all(load_error(text),
+             {at(path("scene.toml"), text, "types = [\"heavy\", \"light\"]"),
+              "contact.type_pair[1].types", "heavy",
+              "a type pair no other [[contact.type_pair]] entry gives (contact.type_pair[0] gives "
+              "it; [a, b] and [b, a] are one pair)"});
+}
+
+TEST_F(BadInput, TypePairWithAnotherNormalLaw) {
+  const std::string text =
+      with_type_laws(kHeavyPair + "normal_law = \"linear_dashpot\"\nrestitution = 0.5\n");
+  expect_all(load_error(text), {at(path("scene.toml"), text, "normal_law = \"linear_dashpot\""),
+                                "contact.type_pair[0].normal_law", "linear_dashpot",
+                                "the normal law of contact.particle_particle (\"walton_braun\")",
+                                "one normal law for every contact of a scene"});
+}
+
+TEST_F(BadInput, TypePairBadLawValueOrUnknownKey) {
+  const std::string text =
+      with_type_laws("[[contact.type_pair]]\ntypes = [\"light\", \"heavy\"]\nk_normal = -6000.0\n");
+  expect_all(load_error(text), {at(path("scene.toml"), text, "k_normal = -6000.0"),
+                                "contact.type_pair[0].k_normal", "-6000", "a finite number > 0"});
+  const std::string unknown = with_type_laws(kHeavyPair + "colour = 1\n");
+  expect_all(load_error(unknown), {"unknown key 'contact.type_pair[0].colour'"});
+}
+
+TEST_F(BadInput, TypeWallWithUnknownTypeOrTwice) {
+  const std::string text =
+      with_type_laws("[[contact.type_wall]]\ntype = \"medium\"\nk_normal = 6000.0\n");
+  expect_all(load_error(text),
+             {at(path("scene.toml"), text, "type = \"medium\""), "contact.type_wall[0].type",
+              "medium", "a type name (one of \"light\" \"heavy\")"});
+  const std::string twice = with_type_laws(
+      "[[contact.type_wall]]\ntype = \"heavy\"\nk_normal = 6000.0\n"
+      "[[contact.type_wall]]\ntype = \"heavy\"\nk_normal = 7000.0\n");
+  expect_all(load_error(twice),
+             {"contact.type_wall[1].type", "heavy",
+              "a type no other [[contact.type_wall]] entry gives (contact.type_wall[0] gives it)"});
+}
+
+TEST_F(BadInput, TypePunchWithoutAPunch) {
+  const std::string text =
+      with_type_laws("[[contact.type_punch]]\ntype = \"heavy\"\nk_normal = 6000.0\n");
+  expect_all(load_error(text),
+             {"contact.type_punch", "a [punch] for [[contact.type_punch]] to act on"});
+}
+
 }  // namespace
