@@ -33,7 +33,7 @@ foreach(f IN LISTS functions)
     # A model without tangential and rolling laws has only the loads' products in its second
     # loop (14 measured): its square roots are the check.
     set(min_packed_mul 20)
-    if(head MATCHES "NoTangential, vdem::NoRolling>")
+    if(head MATCHES "NoTangential, vdem::NoRolling[,>]")
       set(min_packed_mul 0)
     endif()
     if(NOT f MATCHES "sqrtpd[ \t]" OR n_packed_mul LESS min_packed_mul)
