@@ -17,6 +17,8 @@
 //
 // BM_Step<Model>          one velocity Verlet step (kick-drift, compute_forces with the last kick
 //                         in its gather, commit), 1 thread
+// BM_StepTyped<Model>     BM_Step with the disks of two types, unlike pairs K^n 0.1 % stiffer:
+//                         the pair kernel with a law set per pair of types
 // BM_FusedSteps<Model>    54-step batches (vdem run's steps between two observations) as separate
 //                         passes, as BM_Step's steps and as one VelocityVerlet::advance,
 //                         interleaved: ns per particle-step of each and their ratios; fails if
@@ -112,8 +114,10 @@ using PunchSim = vdem::Simulation<PM, SideModel<PM>>;
 
 // The punch run of `case_file` on the settled bed, set up as vdem run does (history restored,
 // ledger reset), forces evaluated at t = 0 with the packing's contact history.
+// With `typed`, the disks alternate between two types of the same material whose pairs of unlike
+// types have K^n 0.1 % stiffer: the pair kernel reads each pair's law set from its table.
 template <class PM>
-std::unique_ptr<PunchSim<PM>> punch_simulation(const char* case_file) {
+std::unique_ptr<PunchSim<PM>> punch_simulation(const char* case_file, bool typed = false) {
   static std::map<std::string, vdem::Scene> scenes;
   auto it = scenes.find(case_file);
   if (it == scenes.end())
@@ -127,8 +131,19 @@ std::unique_ptr<PunchSim<PM>> punch_simulation(const char* case_file) {
   }
   vdem::RunOptions o;
   o.packing = packing_file();
-  auto sim = std::make_unique<PunchSim<PM>>(
-      vdem::build_simulation<PM, SideModel<PM>>(s, vdem::scene_particles(s, o)));
+  vdem::Particles p = vdem::scene_particles(s, o);
+  if (typed) {
+    const vdem::ParticleType t = vdem::particle_types(s).front();
+    s.types = {t, t};
+    s.types[0].name = "a", s.types[1].name = "b";
+    vdem::ContactLaw unlike = s.particle_particle;
+    unlike.k_normal *= 1.001;
+    s.type_pairs = {vdem::TypeLaw{{0, 1}, unlike, unlike}};
+    p.type.resize(p.size());
+    for (std::size_t k = 0; k < p.size(); ++k) p.type[k] = std::uint32_t(k % 2);
+  }
+  auto sim =
+      std::make_unique<PunchSim<PM>>(vdem::build_simulation<PM, SideModel<PM>>(s, std::move(p)));
   static const vdem::ContactHistory history = vdem::packing_history(packing_file());
   vdem::VelocityVerlet vv;
   vdem::start_from_history(*sim, vv, history);
@@ -154,6 +169,15 @@ template <class PM>
 void BM_Step(benchmark::State& state, const char* case_file) {
   omp_set_num_threads(1);
   auto sim = punch_simulation<PM>(case_file);
+  std::size_t steps = 0;
+  const double wall = timed_steps(state, *sim, steps);
+  report(state, *sim, wall, steps);
+}
+// The same with two types and a law set per pair of types (the typed pair kernel).
+template <class PM>
+void BM_StepTyped(benchmark::State& state, const char* case_file) {
+  omp_set_num_threads(1);
+  auto sim = punch_simulation<PM>(case_file, true);
   std::size_t steps = 0;
   const double wall = timed_steps(state, *sim, steps);
   report(state, *sim, wall, steps);
@@ -448,6 +472,10 @@ void register_all() {
       ->MinTime(1.0);
   benchmark::RegisterBenchmark("BM_Step<PaperModel, ledger off>/km-50",
                                BM_Step<PaperModel::WithoutLedger>, "km-50.toml")
+      ->Unit(benchmark::kMillisecond)
+      ->MinTime(1.0);
+  benchmark::RegisterBenchmark("BM_StepTyped<PaperModel>/km-50", BM_StepTyped<PaperModel>,
+                               "km-50.toml")
       ->Unit(benchmark::kMillisecond)
       ->MinTime(1.0);
   benchmark::RegisterBenchmark("BM_Step<NoRollingModel>/km-0", BM_Step<NoRollingModel>, "km-0.toml")
