@@ -249,30 +249,47 @@ RC_GTEST_PROP(PairBatch, TypedDashpotModelMatchesTheComposedKernelsPerPair, ()) 
 // loads and histories, bit for bit, and the same contact counts; only the ledger-off run books no
 // dissipation. The random histories make most touching pairs slip or unload (and about 1 in 4
 // pairs releases its springs), so the ledger-on losses are positive: a switch that changed
-// nothing, or that also skipped a law, fails.
+// nothing, or that also skipped a law, fails. With `typed`, two random law sets in a table
+// (PairLawTable), each pair its own entry.
 template <class Model>
-void check_ledger_off_is_the_same_dynamics() {
+void check_ledger_off_is_the_same_dynamics(bool typed = false) {
   using Off = typename Model::WithoutLedger;
   static_assert(Model::books_losses && !Off::books_losses);
   const std::size_t n = *rc::gen::inRange<std::size_t>(8, 3 * detail::pair_block + 7);
   const Scene s = random_scene(n);
-  const PaperModel::Params paper = random_params();
-  const auto prm = narrowed<Model, typename Model::Params>(paper);
+  std::vector<PaperModel::Params> paper{random_params()};
+  if (typed) paper.push_back(random_params());
+  std::vector<typename Model::Coefficients> c_on;
+  std::vector<typename Off::Coefficients> c_off;
+  for (const auto& pp : paper) {
+    const auto prm = narrowed<Model, typename Model::Params>(pp);
+    c_on.push_back(Model::prepare(prm));
+    c_off.push_back(Off::prepare(prm));
+  }
+  std::vector<std::uint16_t> pair_entry(n, 0);
+  if (typed)
+    for (auto& e : pair_entry) e = std::uint16_t(*rc::gen::inRange<int>(0, int(paper.size())));
   PairHistory<Model> h_on(n), next_on(n);
   PairHistory<Off> h_off(n), next_off(n);
   for (std::size_t k = 0; k < n; ++k) {
     const double reach = s.radius[s.pairs[k].i] + s.radius[s.pairs[k].j];
-    const auto h = random_history(paper, uniform(1e-4, 0.2) * reach);
+    const auto h = random_history(paper[pair_entry[k]], uniform(1e-4, 0.2) * reach);
     h_on.set(k, narrowed<Model, typename Model::History>(h));
     h_off.set(k, narrowed<Off, typename Off::History>(h));
   }
   const double dt = uniform(1e-6, 1e-3);
   std::vector<PackedPairLoad> on(n), off(n);
-  const auto s_on =
-      evaluate_pairs<Model>(Model::prepare(prm), dt, s.view(), s.radii(), s.pairs.data(),
-                            h_on.read(), next_on.write(), on.data(), 0, n);
-  const auto s_off = evaluate_pairs<Off>(Off::prepare(prm), dt, s.view(), s.radii(), s.pairs.data(),
-                                         h_off.read(), next_off.write(), off.data(), 0, n);
+  const auto s_on = typed
+                        ? evaluate_pairs<Model>(PairLawTable<Model>{c_on.data(), pair_entry.data()},
+                                                dt, s.view(), s.radii(), s.pairs.data(),
+                                                h_on.read(), next_on.write(), on.data(), 0, n)
+                        : evaluate_pairs<Model>(c_on[0], dt, s.view(), s.radii(), s.pairs.data(),
+                                                h_on.read(), next_on.write(), on.data(), 0, n);
+  const auto s_off = typed ? evaluate_pairs<Off>(PairLawTable<Off>{c_off.data(), pair_entry.data()},
+                                                 dt, s.view(), s.radii(), s.pairs.data(),
+                                                 h_off.read(), next_off.write(), off.data(), 0, n)
+                           : evaluate_pairs<Off>(c_off[0], dt, s.view(), s.radii(), s.pairs.data(),
+                                                 h_off.read(), next_off.write(), off.data(), 0, n);
   RC_ASSERT(std::memcmp(on.data(), off.data(), n * sizeof(PackedPairLoad)) == 0);
   for (std::size_t k = 0; k < n; ++k) {
     const auto a = next_on.get(k);
@@ -297,6 +314,12 @@ RC_GTEST_PROP(PairBatch, LedgerOffNoRollingModelWritesTheSameLoadsAndHistories, 
 }
 RC_GTEST_PROP(PairBatch, LedgerOffDashpotModelWritesTheSameLoadsAndHistories, ()) {
   check_ledger_off_is_the_same_dynamics<DashpotModel>();
+}
+RC_GTEST_PROP(PairBatch, LedgerOffTypedPaperModelWritesTheSameLoadsAndHistories, ()) {
+  check_ledger_off_is_the_same_dynamics<PaperModel>(true);
+}
+RC_GTEST_PROP(PairBatch, LedgerOffTypedDashpotModelWritesTheSameLoadsAndHistories, ()) {
+  check_ledger_off_is_the_same_dynamics<DashpotModel>(true);
 }
 
 // The model's own evaluation (the rigid sides' path): the same load and next history, and no
