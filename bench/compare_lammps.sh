@@ -13,7 +13,9 @@
 #                 Both start from the packing's positions and velocities without springs.
 #   walton-braun  the paper's hysteretic law in vdem (from the packing's contact history) against
 #                 the same LAMMPS deck, which has no such law.
-# The deck bench/lammps/in.punch lists what differs between the two runs in each case.
+# The deck bench/lammps/in.punch lists what differs between the two runs in each case. vdem runs
+# without its energy ledger (`[output] energy_ledger = false`): LAMMPS books no energy by
+# mechanism either, and the trajectory is the same bits with or without it.
 #
 # Two measures per run:
 #   loop  = the code's own time-loop wall time (vdem: "... steps in T s"; LAMMPS: "Loop time of T")
@@ -198,6 +200,8 @@ if [[ "$law" == dashpot ]]; then
 else
   bench_case_scene "$scene"
 fi
+# The scene's last table is [output]: the key lands there.
+printf 'energy_ledger = false\n' >> "$scene"
 
 # --- runs --------------------------------------------------------------------------------------
 ns() { awk -v t="$1" -v n="$2" -v s="$3" 'BEGIN {printf "%.1f", 1e9 * t / (n * s)}'; }
@@ -258,7 +262,7 @@ cat << EOF
 vdem vs LAMMPS, flat punch on the settled bed ($case_name, rolling $([[ $rolling == 1 ]] && echo "on, K^m = $k_rolling" || echo off)), $law_text
 date      $(date -u '+%Y-%m-%d %H:%M UTC')
 machine   $(nproc) cores, ${cpu_model:-unknown CPU} (family ${cpu_family:-?} model ${cpu_modelno:-?}, $cpu_vec), load average $(cut -d' ' -f1-3 /proc/loadavg)
-codes     vdem $rev ($vdem); LAMMPS ${lmp_version:-?} ($lmp$([[ ${#launcher[@]} -gt 0 ]] && echo ", 2 cores: ${launcher[*]}")$([[ ${#lmp_accel[@]} -gt 0 ]] && echo " ${lmp_accel[*]}"))
+codes     vdem $rev ($vdem, without its energy ledger); LAMMPS ${lmp_version:-?} ($lmp$([[ ${#launcher[@]} -gt 0 ]] && echo ", 2 cores: ${launcher[*]}")$([[ ${#lmp_accel[@]} -gt 0 ]] && echo " ${lmp_accel[*]}"))
 scene     $natoms disks ($mass_model masses, $types radius types in LAMMPS: R* within $(awk -v e="$(get r_eff_error)" 'BEGIN {printf "%.1f", 100 * e}') %), $steps steps of dt = $(bench_dt) s, median of $repeats runs
 packing   $packing$([[ "$law" == dashpot ]] && echo " (vdem: without its contact history)")
 EOF
