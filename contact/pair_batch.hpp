@@ -30,8 +30,10 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <span>
+#include <tuple>
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -177,29 +179,47 @@ template <class Model>
 using CoefficientArray = std::array<double, coefficient_count<Model>>;
 // The block's law sets by column (field f of pair m at f * pair_block + m), so that the law loops
 // load each field of consecutive pairs as one vector (as an array of structures the loops were
-// left scalar); pair m's law set is rebuilt from its column entries. The law loops take pair m's
-// law set through law_at: the one law set of an untyped list, or the block's entry.
+// left scalar). The law loops take pair m's coefficients of one law through law_part: the one law
+// set of an untyped list, or that law's columns of the block rebuilt into its Coefficients (only
+// its own fields: rebuilding the whole law set per law left it to the stack).
 template <class Model>
 struct BlockLaws {
   using Coefficients = typename Model::Coefficients;
   static_assert(std::is_trivially_copyable_v<Coefficients> &&
                 sizeof(Coefficients) == sizeof(CoefficientArray<Model>));
   const double* __restrict column;  // coefficient_count<Model> x pair_block
-  [[nodiscard]] Coefficients operator[](std::size_t m) const noexcept {
-    CoefficientArray<Model> a;
-    for (std::size_t f = 0; f < a.size(); ++f) a[f] = column[f * pair_block + m];
-    return std::bit_cast<Coefficients>(a);
-  }
 };
-template <class Model>
-[[nodiscard]] inline const typename Model::Coefficients& law_at(
-    const typename Model::Coefficients& c, std::size_t) noexcept {
-  return c;
+// Part 0, 1, 2: the normal, tangential, rolling law of Model; its fields follow those of the
+// parts before it in Model::Coefficients (doubles only, empty laws taking no space).
+template <class Model, std::size_t Part>
+using LawOf =
+    std::tuple_element_t<Part, std::tuple<typename Model::NormalLaw, typename Model::TangentialLaw,
+                                          typename Model::RollingLaw>>;
+template <class Model, std::size_t Part>
+inline constexpr std::size_t law_fields = std::is_empty_v<typename LawOf<Model, Part>::Coefficients>
+                                              ? 0
+                                              : sizeof(typename LawOf<Model, Part>::Coefficients) /
+                                                    sizeof(double);
+template <std::size_t Part, class Model>
+[[nodiscard]] inline const auto& law_part(const typename Model::Coefficients& c,
+                                          std::size_t) noexcept {
+  if constexpr (Part == 0)
+    return c.normal;
+  else if constexpr (Part == 1)
+    return c.tangential;
+  else
+    return c.rolling;
 }
-template <class Model>
-[[nodiscard]] inline typename Model::Coefficients law_at(const BlockLaws<Model>& c,
-                                                         std::size_t m) noexcept {
-  return c[m];
+template <std::size_t Part, class Model>
+[[nodiscard]] inline auto law_part(const BlockLaws<Model>& c, std::size_t m) noexcept {
+  static_assert(law_fields<Model, 0> + law_fields<Model, 1> + law_fields<Model, 2> ==
+                coefficient_count<Model>);
+  constexpr std::size_t first = Part == 0   ? 0
+                                : Part == 1 ? law_fields<Model, 0>
+                                            : law_fields<Model, 0> + law_fields<Model, 1>;
+  std::array<double, law_fields<Model, Part>> a;
+  for (std::size_t f = 0; f < a.size(); ++f) a[f] = c.column[(first + f) * pair_block + m];
+  return std::bit_cast<typename LawOf<Model, Part>::Coefficients>(a);
 }
 
 // A block of pairs' inputs, copied to contiguous arrays (L1-resident: 6 KB) so that the law
@@ -323,7 +343,7 @@ inline void evaluate_pair_block(const Laws& c, double dt, const PairBlock& __res
       k.overlap_rate = -(b.dvx[m] * dx + b.dvy[m] * dy) * inv;
     if constexpr (needs_effective_mass<Normal>) k.m_eff = pmeff[m];
     const auto old_normal = load_state<typename Normal::State, 0>(hist, m);
-    const auto nr = Normal::evaluate(law_at<Model>(c, m).normal, old_normal, k);
+    const auto nr = Normal::evaluate(law_part<0, Model>(c, m), old_normal, k);
     store_state<typename Normal::State, 0>(next_hist, m, touch, nr.next);
     g.nx[m] = dx * inv;
     g.ny[m] = dy * inv;
@@ -352,7 +372,7 @@ inline void evaluate_pair_block(const Laws& c, double dt, const PairBlock& __res
       if constexpr (needs_of<Tangential>.tangential_velocity)
         k.v_t = branchless::keep_if(touch,
                                     b.dvx[m] * -ny + b.dvy[m] * nx - (ai * b.wi[m] + aj * b.wj[m]));
-      const auto tr = Tangential::evaluate(law_at<Model>(c, m).tangential, old, k);
+      const auto tr = Tangential::evaluate(law_part<1, Model>(c, m), old, k);
       fs = tr.force;
       store_state<State, first_tangential>(next_hist, m, touch, tr.next);
       if constexpr (Model::books_losses) s_loss = tr.dissipated;
@@ -365,7 +385,7 @@ inline void evaluate_pair_block(const Laws& c, double dt, const PairBlock& __res
       if constexpr (needs_of<Rolling>.effective_radius) k.r_eff = preff[m];
       if constexpr (needs_of<Rolling>.relative_spin)
         k.omega_rel = branchless::keep_if(touch, b.wi[m] - b.wj[m]);
-      const auto rr = Rolling::evaluate(law_at<Model>(c, m).rolling, old, k);
+      const auto rr = Rolling::evaluate(law_part<2, Model>(c, m), old, k);
       store_state<State, first_rolling>(next_hist, m, touch, rr.next);
       if constexpr (Model::books_losses) r_loss = rr.dissipated;
       // -a f_s + couple as one explicit multiply-add: written a*b + c*d, the compiler fuses one of
@@ -482,10 +502,14 @@ template <class Model>
   constexpr std::size_t fields = detail::coefficient_count<Model>;
   alignas(64) double column[fields * detail::pair_block];
   auto laws = [&](std::size_t base, std::size_t n) {
+    // Each field read from the entry in memory as the double it is (a copy of the whole entry
+    // first went through the stack as one 64-byte store, which the field loads could not be
+    // forwarded from: the typed step took 2.7x the untyped one, now 1.3x).
     for (std::size_t m = 0; m < n; ++m) {
-      const auto a =
-          std::bit_cast<detail::CoefficientArray<Model>>(table.entries[table.pair_entry[base + m]]);
-      for (std::size_t f = 0; f < fields; ++f) column[f * detail::pair_block + m] = a[f];
+      const auto* e =
+          reinterpret_cast<const unsigned char*>(&table.entries[table.pair_entry[base + m]]);
+      for (std::size_t f = 0; f < fields; ++f)
+        std::memcpy(&column[f * detail::pair_block + m], e + f * sizeof(double), sizeof(double));
     }
     return detail::BlockLaws<Model>{column};
   };

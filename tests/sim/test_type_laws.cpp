@@ -11,7 +11,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -20,16 +19,12 @@
 #include "sim/model.hpp"
 #include "sim/run.hpp"
 #include "sim/scene.hpp"
+#include "tests/support/scene_number.hpp"
 
 namespace vdem {
 namespace {
 
-std::string num(double x) {
-  std::ostringstream os;
-  os.precision(17);
-  os << x;
-  return os.str();
-}
+using test::num;
 
 struct Law {
   double k, unload_ratio;

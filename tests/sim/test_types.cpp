@@ -5,7 +5,6 @@
 
 #include <cmath>
 #include <filesystem>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -15,16 +14,12 @@
 #include "sim/model.hpp"
 #include "sim/run.hpp"
 #include "sim/scene.hpp"
+#include "tests/support/scene_number.hpp"
 
 namespace vdem {
 namespace {
 
-std::string num(double x) {
-  std::ostringstream os;
-  os.precision(17);
-  os << x;
-  return os.str();
-}
+using test::num;
 
 // Unit disks stacked on the floor y = 0 at x = 1, alternately light (disk mass model, rho = 1)
 // and heavy (sphere mass model, rho = 3) from the bottom. Linear
