@@ -1,5 +1,7 @@
 #include "error.hpp"
 
+#include <cstdio>
+
 namespace vdem {
 
 std::string input_error(const std::string& file, const std::string& key, const std::string& value,
@@ -8,6 +10,12 @@ std::string input_error(const std::string& file, const std::string& key, const s
   if (!key.empty()) s += key + " = ";
   s += value + " is invalid: expected " + expected;
   return s;
+}
+
+std::string number_text(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
 }
 
 }  // namespace vdem

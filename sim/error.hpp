@@ -15,5 +15,7 @@ class Error : public std::runtime_error {
 // "FILE: KEY = VALUE is invalid: expected EXPECTED" (file or key may be empty).
 [[nodiscard]] std::string input_error(const std::string& file, const std::string& key,
                                       const std::string& value, const std::string& expected);
+// A number as messages show it: six significant digits ("1.843e-05", "nan", "inf").
+[[nodiscard]] std::string number_text(double v);
 
 }  // namespace vdem

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -22,10 +23,10 @@ namespace {
 int verify(const std::string& filter, const std::string& csv, const std::string& json) {
   namespace vv = vdem::verification;
   const auto rows = vv::run_cases(filter);
-  if (rows.empty()) {
-    std::cerr << "vdem verify: no verification case matches '" << filter << "'.\n";
-    return 2;
-  }
+  if (rows.empty())
+    throw vdem::Error("verify --case '" + filter +
+                      "' matches no verification case (expected part of a name that vdem "
+                      "verify lists)");
   std::cout << vv::format_table(rows);
   auto write = [](const std::string& path, const std::string& text) {
     if (path.empty()) return;
@@ -111,9 +112,20 @@ int main(int argc, char** argv) {
                     "--duration");
   cmd_run->add_option("--author", ro.author,
                       "Author recorded in the results (default: $VDEM_AUTHOR, else $USER)");
-  cmd_run->add_option("--duration", ro.duration, "Simulated time [s] instead of run.duration");
-  cmd_run->add_option("--frame", ro.frame,
-                      "With --packing RESULTS.h5: start from this snapshot (0 = first)");
+  cmd_run->add_option("--duration", ro.duration, "Simulated time [s] instead of run.duration")
+      ->check(CLI::Validator(
+          [](const std::string& v) {
+            char* end = nullptr;
+            const double x = std::strtod(v.c_str(), &end);
+            return end != v.c_str() && *end == '\0' && std::isfinite(x) && x > 0
+                       ? std::string()
+                       : "'" + v + "' is not a finite number of seconds > 0";
+          },
+          "SECONDS > 0"));
+  cmd_run
+      ->add_option("--frame", ro.frame,
+                   "With --packing RESULTS.h5: start from this snapshot (0 = first)")
+      ->check(CLI::Range(0L, 1000000000L));
   bool machine = false;
   cmd_run
       ->add_flag("--machine-progress", machine, "Progress as PROGRESS lines (used by 'vdem study')")
@@ -160,7 +172,8 @@ int main(int argc, char** argv) {
   cmd_export->add_option("--format", export_format, "lammps-dump (default) or xyz");
   cmd_export->add_option("--out", export_out,
                          "Output file (default: RESULTS with .dump or .xyz for .h5)");
-  cmd_export->add_option("--frame", export_frame, "Only this snapshot (0 = first; default all)");
+  cmd_export->add_option("--frame", export_frame, "Only this snapshot (0 = first; default all)")
+      ->check(CLI::Range(0L, 1000000000L));
 
   // Every error exits with status 1 and one line "vdem: <message>" (docs/scene_format.md); only
   // --help and --version print through CLI11 and exit 0.

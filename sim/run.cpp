@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -70,6 +71,13 @@ RunSummary run_with(const Scene& s, const SceneModel& m, const RunOptions& o, Pa
     if (!fs::exists(part))
       throw Error("cannot resume '" + s.name + "': the interrupted results " + part +
                   " are missing (expected them beside the checkpoint)");
+    // A shorter --duration than the interrupted run's cannot end before its checkpoint.
+    if (const auto total = std::size_t(std::llround(s.duration / s.dt));
+        std::size_t(ck->step) >= total)
+      throw Error("cannot resume '" + s.name + "': " + ckpt_path + " is at step " +
+                  std::to_string(ck->step) + " (t = " + number_text(double(ck->step) * s.dt) +
+                  " s), the duration " + number_text(s.duration) + " s ends at step " +
+                  std::to_string(total) + " (expected a --duration beyond the checkpoint)");
     recorded = read_recorded(part, ck->step, ck->last_snapshot);
   } else if (o.extend) {
     if (!fs::exists(path))
@@ -383,7 +391,16 @@ RunSummary run_with(const Scene& s, const SceneModel& m, const RunOptions& o, Pa
 
 RunSummary run_scene(const Scene& scene, const RunOptions& o) {
   Scene s = scene;
-  if (o.duration > 0) s.duration = o.duration;
+  if (o.duration != 0) {  // 0: the scene's run.duration; anything else replaces it, if it can
+    if (!(o.duration > 0) || !std::isfinite(o.duration))
+      throw Error("--duration " + number_text(o.duration) +
+                  " is invalid: expected a finite number of seconds > 0");
+    if (!(o.duration / s.dt <= max_steps))
+      throw Error("--duration " + number_text(o.duration) + " is invalid: expected at most " +
+                  number_text(max_steps) + " steps of run.dt = " + number_text(s.dt) +
+                  " s (it is " + number_text(o.duration / s.dt) + " steps)");
+    s.duration = o.duration;
+  }
   std::string packing;
   // The scene resolved once: materials and each side's laws, for everything below.
   const SceneModel m = resolve_model(s);

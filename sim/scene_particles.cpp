@@ -96,10 +96,13 @@ void read_generated_types(Table& g, GeneratedParticles& gp, const std::vector<st
 GeneratedParticles read_generate(Table& g, const std::vector<std::string>& names) {
   GeneratedParticles gp;
   {
-    const std::int64_t count = g.integer("count", std::nullopt, 0);
-    if (count < 1 || count > 100'000'000)  // far beyond any 2D run here; also keeps ids in uint32
-      g.fail("count", g.node("count"), "an integer between 1 and 100000000");
-    gp.count = std::uint32_t(count);
+    // 1e8 is far beyond any 2D run here; it also keeps ids in uint32. One message for every
+    // wrong value: a missing count, a float (1e8 is one in TOML), 0 or a negative count.
+    const char* expected = "an integer between 1 and 100000000 (no decimal point or exponent)";
+    const toml::node* n = g.node("count");
+    const std::optional<std::int64_t> count = n ? n->value_exact<std::int64_t>() : std::nullopt;
+    if (!count || *count < 1 || *count > 100'000'000) g.fail("count", n, expected);
+    gp.count = std::uint32_t(*count);
   }
   gp.radius_min = g.positive("radius_min");
   gp.radius_max = g.positive("radius_max");

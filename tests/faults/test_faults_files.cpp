@@ -12,10 +12,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -57,6 +59,29 @@ TEST_F(Faults, ResumedRunCountsItsOwnSteps) {
   const CliResult r = vdem_cli({"run", scene, "--out", path("out"), "--resume", "--quiet"});
   EXPECT_EQ(r.status, 0) << r.output;
   expect_all(r.output, {"tiny: 2 particles, 489 steps in"});
+  expect_complete(path("out/tiny.h5"));
+}
+
+// A resume cannot end before its checkpoint: a --duration shorter than the checkpoint's step
+// once "finished" at once, a complete file whose last state lay beyond its end. Checkpoints every
+// 54 steps (as above): stopped after step 100, the checkpoint is at step 54; --duration 5e-4 ends
+// at llround(27.1) = 27. The refused resume leaves the .part as it was; the right one finishes.
+TEST_F(Faults, ResumeEndsAfterItsCheckpoint) {
+  const std::string text = replaced(replaced(kValid, "duration = 1e-3", "duration = 1e-2"),
+                                    "dt = 1.843e-5", "dt = 1.843e-5\ncheckpoint_every = 1e-3");
+  const std::string scene = write("scene.toml", text);
+  vdem::RunOptions o;
+  o.output_folder = path("out");
+  o.threads = 1;
+  o.verbosity = 0;
+  o.stop_after_step = 100;
+  EXPECT_THROW((void)vdem::run_scene(vdem::load_scene(scene), o), vdem::Error);
+  expect_error(vdem_cli({"run", scene, "--out", path("out"), "--resume", "--duration", "5e-4"}),
+               {"cannot resume 'tiny'", "tiny.checkpoint.h5 is at step 54", "ends at step 27",
+                "expected a --duration beyond the checkpoint"});
+  expect_interrupted(path("out/tiny.h5.part"), "stop_after_step at step 100");
+  const CliResult r = vdem_cli({"run", scene, "--out", path("out"), "--resume", "--quiet"});
+  EXPECT_EQ(r.status, 0) << r.output;
   expect_complete(path("out/tiny.h5"));
 }
 

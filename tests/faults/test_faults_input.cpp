@@ -44,6 +44,14 @@ TEST_F(Faults, CommandLineErrorsExitOne) {
   expect_error(vdem_cli({"study", "--jobs", "-1"}), {"--jobs", "-1", "0 to 4096"});
   expect_error(vdem_cli({"study", "--jobs", ""}), {"--jobs", "0 to 4096"});
   expect_error(vdem_cli({"run", "x.toml", "--quiet", "--verbose"}), {"--quiet", "--verbose"});
+  // A --case that matches nothing is an error like any other (it once exited 2 without "vdem:").
+  expect_error(vdem_cli({"verify", "--case", "no_such_case"}),
+               {"verify --case 'no_such_case' matches no verification case"});
+  // A negative --frame once meant "every snapshot" for export and "not a results file" for run.
+  expect_error(vdem_cli({"export", "x.h5", "--frame", "-5"}),
+               {"--frame", "-5", "not in range 0 to 1000000000"});
+  expect_error(vdem_cli({"run", "x.toml", "--frame", "-2"}),
+               {"--frame", "-2", "not in range 0 to 1000000000"});
   // --help and --version are not errors.
   EXPECT_EQ(vdem_cli({"--help"}).status, 0);
   const CliResult v = vdem_cli({"--version"});
@@ -99,6 +107,24 @@ TEST_F(Faults, StepCountHasAMaximum) {
                {"run.duration = 0.001 is invalid", "it is 1e+297 steps"});
 }
 
+// --duration replaces run.duration only with a duration the scene's would pass: nan, a negative
+// or zero value and infinity were once taken as "none given" (the scene's duration ran), and 1e300
+// ran on without end. By hand: 0.002 / 1.843e-5 = 108.5, so llround gives 109 steps.
+TEST_F(Faults, DurationOptionIsChecked) {
+  for (const std::string bad : {"nan", "-1", "0", "inf", "abc"}) {
+    SCOPED_TRACE(bad);
+    expect_error(run_scene(kValid, {"--duration", bad}),
+                 {"--duration", "'" + bad + "' is not a finite number of seconds > 0"});
+  }
+  expect_error(run_scene(kValid, {"--duration", "1e300"}),
+               {"--duration 1e+300 is invalid", "at most 1e+10 steps of run.dt = 1.843e-05 s"});
+  EXPECT_FALSE(fs::exists(path("out/tiny.h5.part"))) << "nothing may be written when refused";
+  const CliResult ok = run_scene(kValid, {"--duration", "0.002", "--quiet"});
+  EXPECT_EQ(ok.status, 0) << ok.output;
+  expect_all(ok.output, {"tiny: 2 particles, 109 steps in"});
+  expect_complete(path("out/tiny.h5"));
+}
+
 // A [particles.generate] of 0 disks names its key; one the region cannot hold is refused before
 // anything is allocated for it. The bound, by hand: radius 0.05, gap 0.02 R = 0.001, pitch
 // 0.101; the region [0, 0, 1, 1] has floor(1 / 0.101) = 9 rows of floor(1 / 0.101) = 9 disks.
@@ -106,6 +132,10 @@ TEST_F(Faults, GeneratedCountIsCheckedFirst) {
   auto with = [](const std::string& count) { return generated_scene(count, "1.843e-5"); };
   expect_error(run_scene(with("0")), {"scene.toml:5: particles.generate.count = 0 is invalid",
                                       "expected an integer between 1 and 100000000"});
+  // A negative count and 1e8 (a float in TOML) get the same expectation, not "an integer >= 0".
+  expect_error(run_scene(with("-3")), {"count = -3 is invalid", "between 1 and 100000000"});
+  expect_error(run_scene(with("1e8")), {"count = 100000000.0 is invalid",
+                                        "between 1 and 100000000 (no decimal point or exponent)"});
   expect_all(load_error(write("82.toml", with("82"))),
              {"82.toml:5: particles.generate.count = 82 is invalid", "at most 81 disks"});
   (void)vdem::load_scene(write("81.toml", with("81")));  // exactly full: accepted
