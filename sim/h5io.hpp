@@ -32,6 +32,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <span>
@@ -258,6 +259,17 @@ void write_packing(const std::string& path, const Packing& packing, bool overwri
 void write_contact_history(File& f, const std::string& group, const ContactHistory& h);
 [[nodiscard]] ContactHistory read_contact_history(const Reader& r, const std::string& group,
                                                   const std::string& where);
+// Runs `read` (a read of the file `path`) in a child process with bounded memory and CPU time
+// and returns when it read through. HDF5 does not check every structure it reads: a damaged or
+// hostile file can crash it, make it loop or allocate gigabytes. That is an Error naming the file
+// here, and the reader's own Error (a refused value) is rethrown as it was.
+void probe_read(const std::string& path, const std::function<void()>& read);
+// `read()` once it read through in a child (probe_read), for input files from outside.
+template <class Read>
+auto guarded_read(const std::string& path, const Read& read) {
+  probe_read(path, [&] { (void)read(); });
+  return read();
+}
 // Validates as it reads: consistent N > 0 across arrays, finite values, radius > 0, unique ids,
 // status "complete". Any violation throws vdem::Error naming the file and dataset.
 [[nodiscard]] Packing read_packing(const std::string& path);

@@ -17,7 +17,10 @@ namespace {
 namespace fs = std::filesystem;
 
 Particles from_packing(const std::string& path, long frame = -1) {
-  const h5::Packing pk = frame >= 0 ? packing_from_results(path, frame) : h5::read_packing(path);
+  // A file from outside: read through in a child first (h5::probe_read).
+  const h5::Packing pk = h5::guarded_read(path, [&] {
+    return frame >= 0 ? packing_from_results(path, frame) : h5::read_packing(path);
+  });
   Particles p;
   p.resize(pk.x.size());
   for (std::size_t k = 0; k < p.size(); ++k) {

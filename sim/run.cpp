@@ -59,7 +59,9 @@ RunSummary run_with(const Scene& s, const SceneModel& m, const RunOptions& o, Pa
     if (!fs::exists(ckpt_path))
       throw Error("cannot resume '" + s.name + "': no checkpoint " + ckpt_path +
                   " (expected a run with run.checkpoint_every > 0 that was interrupted)");
-    ck = read_checkpoint(ckpt_path);
+    // The checkpoint and the .part of a killed run may be damaged: each is read through in a
+    // child first (h5::probe_read).
+    ck = h5::guarded_read(ckpt_path, [&] { return read_checkpoint(ckpt_path); });
     if (ck->scene_text != s.text)
       throw Error("cannot resume '" + s.name + "' from " + ckpt_path +
                   ": it was written for a different scene (expected the same resolved scene)");
@@ -78,19 +80,20 @@ RunSummary run_with(const Scene& s, const SceneModel& m, const RunOptions& o, Pa
                   std::to_string(ck->step) + " (t = " + number_text(double(ck->step) * s.dt) +
                   " s), the duration " + number_text(s.duration) + " s ends at step " +
                   std::to_string(total) + " (expected a --duration beyond the checkpoint)");
-    recorded = read_recorded(part, ck->step, ck->last_snapshot);
+    recorded =
+        h5::guarded_read(part, [&] { return read_recorded(part, ck->step, ck->last_snapshot); });
   } else if (o.extend) {
     if (!fs::exists(path))
       throw Error("cannot continue '" + s.name + "': no finished results " + path +
                   " (expected a completed run of this scene)");
-    {
+    ck = h5::guarded_read(path, [&] {
       const h5::Reader r = h5::Reader::open(path);
       if (!r.exists("/restart/checkpoint"))
         throw Error("cannot continue '" + s.name + "': " + path +
                     " holds no final state (/restart; expected results of a velocity Verlet or "
                     "symplectic Euler run)");
-      ck = read_checkpoint(r, "/restart");
-    }
+      return read_checkpoint(r, "/restart");
+    });
     if (ck->scene_text != s.text)
       throw Error("cannot continue '" + s.name + "' from " + path +
                   ": it was written for a different scene (expected the same scene; give the "
@@ -104,7 +107,8 @@ RunSummary run_with(const Scene& s, const SceneModel& m, const RunOptions& o, Pa
       throw Error("cannot continue '" + s.name + "': " + path + " already holds " +
                   std::to_string(ck->step) + " steps and the duration gives " +
                   std::to_string(new_total) + " (expected a longer --duration)");
-    recorded = read_recorded(path, ck->step, ck->last_snapshot);
+    recorded =
+        h5::guarded_read(path, [&] { return read_recorded(path, ck->step, ck->last_snapshot); });
     // The last observation of a run is taken at its end; a longer run takes it only on the
     // observation grid.
     const auto every =

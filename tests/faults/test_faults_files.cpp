@@ -185,6 +185,41 @@ TEST_F(Faults, DeclaredShapeBeyondTheFileIsRefused) {
                 "truncated or damaged"});
 }
 
+// A packing whose HDF5 structures are damaged: HDF5 does not check them all, and eight bytes of
+// 0xff in the global heap (which holds the file's variable-length strings) made it crash with
+// SIGSEGV or SIGABRT, loop, or allocate 4 GB. vdem reads an input file in a child process first,
+// with bounded memory and CPU time. Each damaged variant of the heap either runs (the bytes held
+// nothing the run reads) or is refused with one line naming the file; none crashes.
+TEST_F(Faults, DamagedPackingIsRefusedNotACrash) {
+  const std::string good = path("good.h5");
+  vdem::h5::write_packing(good, resting_pair(0, 1, true), true);
+  std::string bytes;
+  {
+    std::ifstream in(good, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  const auto heap = bytes.find("GCOL");
+  ASSERT_NE(heap, std::string::npos) << "no global heap in the packing";
+  int refused = 0, damaged_named = 0;
+  for (std::size_t at = heap + 16; at + 8 <= std::min(bytes.size(), heap + 400); at += 8) {
+    SCOPED_TRACE(at - heap);
+    std::string damaged = bytes;
+    damaged.replace(at, 8, std::string(8, '\xff'));
+    const std::string pk = write("damaged.h5", damaged);
+    const CliResult r = run_scene(kGenerated, {"--packing", pk, "--quiet", "--overwrite"});
+    if (r.status == 0) {
+      expect_complete(path("out/tiny.h5"));
+      continue;
+    }
+    ++refused;
+    expect_error(r, {pk});
+    if (r.output.find("is damaged: reading it") != std::string::npos) ++damaged_named;
+    EXPECT_FALSE(fs::exists(path("out/tiny.h5.part")));
+  }
+  EXPECT_GT(refused, 0) << "no damaged variant was refused: the test damaged nothing read";
+  EXPECT_GT(damaged_named, 0) << "no variant reached the child's crash or limit";
+}
+
 // ------------------------------------------------------------------------------------------------
 // I/O faults.
 
