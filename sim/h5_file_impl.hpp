@@ -74,8 +74,8 @@ struct File::Impl {
     const double free_bytes = double(st.f_bavail) * double(st.f_frsize);
     if (free_bytes < double(bytes + kMargin)) {
       std::ostringstream os;
-      os << "cannot write " << where(object) << ": " << errno_text(ENOSPC) << " (" << free_bytes
-         << " bytes free, " << bytes + kMargin << " needed)";
+      os << "cannot write " << where(object) << ": " << errno_text(ENOSPC) << " ("
+         << std::uint64_t(free_bytes) << " bytes free, " << bytes + kMargin << " needed)";
       io_error = os.str();
       throw Error(io_error);
     }
