@@ -42,19 +42,29 @@ using namespace vdem::test::faults;
 using vdem::test::CliResult;
 using vdem::test::expect_all;
 
+class Resumed : public Faults {
+ protected:
+  // kValid for 0.01 s with a checkpoint every 1e-3 s, stopped after step 100 as if interrupted;
+  // returns the scene file.
+  std::string interrupted_at_step_100() const {
+    const std::string text = replaced(replaced(kValid, "duration = 1e-3", "duration = 1e-2"),
+                                      "dt = 1.843e-5", "dt = 1.843e-5\ncheckpoint_every = 1e-3");
+    const std::string scene = write("scene.toml", text);
+    vdem::RunOptions o;
+    o.output_folder = path("out");
+    o.threads = 1;
+    o.verbosity = 0;
+    o.stop_after_step = 100;
+    EXPECT_THROW((void)vdem::run_scene(vdem::load_scene(scene), o), vdem::Error);
+    return scene;
+  }
+};
+
 // A resumed run reports (and times) the steps it ran itself: 0.01 s at dt = 1.843e-5 is
 // llround(542.6) = 543 steps; checkpoints every llround(1e-3 / 1.843e-5) = 54 steps; stopped
 // after step 100, it resumes from step 54 and runs 543 - 54 = 489.
-TEST_F(Faults, ResumedRunCountsItsOwnSteps) {
-  const std::string text = replaced(replaced(kValid, "duration = 1e-3", "duration = 1e-2"),
-                                    "dt = 1.843e-5", "dt = 1.843e-5\ncheckpoint_every = 1e-3");
-  const std::string scene = write("scene.toml", text);
-  vdem::RunOptions o;
-  o.output_folder = path("out");
-  o.threads = 1;
-  o.verbosity = 0;
-  o.stop_after_step = 100;
-  EXPECT_THROW((void)vdem::run_scene(vdem::load_scene(scene), o), vdem::Error);
+TEST_F(Resumed, CountsItsOwnSteps) {
+  const std::string scene = interrupted_at_step_100();
   expect_interrupted(path("out/tiny.h5.part"), "stop_after_step at step 100");
   const CliResult r = vdem_cli({"run", scene, "--out", path("out"), "--resume", "--quiet"});
   EXPECT_EQ(r.status, 0) << r.output;
@@ -66,16 +76,8 @@ TEST_F(Faults, ResumedRunCountsItsOwnSteps) {
 // once "finished" at once, a complete file whose last state lay beyond its end. Checkpoints every
 // 54 steps (as above): stopped after step 100, the checkpoint is at step 54; --duration 5e-4 ends
 // at llround(27.1) = 27. The refused resume leaves the .part as it was; the right one finishes.
-TEST_F(Faults, ResumeEndsAfterItsCheckpoint) {
-  const std::string text = replaced(replaced(kValid, "duration = 1e-3", "duration = 1e-2"),
-                                    "dt = 1.843e-5", "dt = 1.843e-5\ncheckpoint_every = 1e-3");
-  const std::string scene = write("scene.toml", text);
-  vdem::RunOptions o;
-  o.output_folder = path("out");
-  o.threads = 1;
-  o.verbosity = 0;
-  o.stop_after_step = 100;
-  EXPECT_THROW((void)vdem::run_scene(vdem::load_scene(scene), o), vdem::Error);
+TEST_F(Resumed, EndsAfterItsCheckpoint) {
+  const std::string scene = interrupted_at_step_100();
   expect_error(vdem_cli({"run", scene, "--out", path("out"), "--resume", "--duration", "5e-4"}),
                {"cannot resume 'tiny'", "tiny.checkpoint.h5 is at step 54", "ends at step 27",
                 "expected a --duration beyond the checkpoint"});
