@@ -248,6 +248,17 @@ bool wait_for(const fs::path& p) {
   return fs::exists(p);
 }
 
+// Waits for a spawned run that must stop with exit status 1 (no crash); what it printed.
+std::string log_of_failed_run(pid_t live, const std::string& log) {
+  int status = 0;
+  EXPECT_EQ(waitpid(live, &status, 0), live);
+  EXPECT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status);
+  EXPECT_EQ(WEXITSTATUS(status), 1);
+  std::stringstream text;
+  text << std::ifstream(log).rdbuf();
+  return text.str();
+}
+
 // A second run of the same case, even with --overwrite, is refused while the first one writes,
 // and it no longer truncates the live file first: the first run's file stays whole.
 TEST_F(Faults, OverwriteNeverTouchesALiveRun) {
@@ -282,14 +293,9 @@ TEST_F(Faults, VanishedFolderIsNamed) {
   ASSERT_TRUE(wait_for(path("out/tiny.h5.part")));
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   fs::remove_all(path("out"));
-  int status = 0;
-  ASSERT_EQ(waitpid(live, &status, 0), live);
-  ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status);
-  EXPECT_EQ(WEXITSTATUS(status), 1);
-  std::stringstream log;
-  log << std::ifstream(path("live.txt")).rdbuf();
-  expect_all(log.str(), {"vdem: cannot write HDF5 file '" + path("out") + "/tiny.h5.part'",
-                         "the folder '" + path("out") + "' is gone (No such file or directory)"});
+  expect_all(log_of_failed_run(live, path("live.txt")),
+             {"vdem: cannot write HDF5 file '" + path("out") + "/tiny.h5.part'",
+              "the folder '" + path("out") + "' is gone (No such file or directory)"});
 }
 
 // A full disk (a 2 MB tmpfs): one line naming the file and the cause, exit 1, no crash at exit,
@@ -343,6 +349,44 @@ TEST_F(FullDisk, NoSpaceEvenForTheReserve) {
   const CliResult again = vdem_cli({"run", scene, "--out", path("full")});
   EXPECT_EQ(again.status, 0) << again.output;
   expect_complete(path("full/tiny.h5"));
+}
+
+// The disk fills while a checkpointed run writes (its results or its next checkpoint, whichever
+// writes first): the run stops with the cause, its .part keeps its status and the last
+// checkpoint stays whole (each is written beside it and renamed), so with room again --resume
+// finishes the run. 2 s at dt = 1.843e-5 is llround(108518.7) = 108519 steps, long
+// enough (seconds) for the disk to fill first.
+TEST_F(FullDisk, CheckpointedRunResumesAfterTheDiskFilled) {
+  const std::string text =
+      replaced(replaced(replaced(kValid, "duration = 1e-3", "duration = 2.0"), "dt = 1.843e-5",
+                        "dt = 1.843e-5\ncheckpoint_every = 1e-3"),
+               "snapshot_every = 5e-4", "observe_every = 1e-3");
+  const std::string scene = write("scene.toml", text);
+  const pid_t live =
+      spawn_run({"run", scene, "--out", path("full"), "--threads", "1"}, path("live.txt"));
+  ASSERT_TRUE(wait_for(path("full/tiny.checkpoint.h5")));
+  {  // fill the disk to the last byte
+    std::ofstream fill(path("full/fill"), std::ios::binary);
+    const std::string block(4096, 'x');
+    while (fill.write(block.data(), std::streamsize(block.size())) && fill.flush()) {
+    }
+  }
+  expect_all(log_of_failed_run(live, path("live.txt")),
+             {"vdem: cannot ", "HDF5 file '" + path("full/tiny."), "No space left on device"});
+  expect_interrupted(path("full/tiny.h5.part"), "No space left on device");
+  {
+    const auto ck = vdem::h5::Reader::open(path("full/tiny.checkpoint.h5"));
+    EXPECT_EQ(ck.attribute_string("/", "status"), "complete");
+  }
+  // Room again: the folder moved to a disk with space (the run's results, its checkpoint and
+  // their reserves need more than the 2 MB disk holds).
+  fs::remove(path("full/fill"));
+  fs::copy(path("full"), path("again"));
+  const CliResult r = vdem_cli({"run", scene, "--out", path("again"), "--resume", "--quiet"});
+  EXPECT_EQ(r.status, 0) << r.output;
+  expect_complete(path("again/tiny.h5"));
+  const auto f = vdem::h5::Reader::open(path("again/tiny.h5"));
+  EXPECT_EQ(f.read_series("/observables/load").step.back(), 108519);
 }
 
 }  // namespace
