@@ -47,11 +47,12 @@ File File::create(const std::string& path, bool overwrite, const std::string& au
   if (!overwrite && fs::exists(path))
     throw Error("HDF5 output " + quote(path) +
                 " already exists (a finished run): refusing to overwrite it; remove it or ask "
-                "for overwrite");
+                "for overwrite (vdem run --overwrite, or output.overwrite = true)");
   if (!overwrite && fs::exists(part))
     throw Error("HDF5 output " + quote(part) +
                 " already exists (an interrupted run): refusing to overwrite it; remove it or "
-                "ask for overwrite");
+                "ask for overwrite (vdem run --overwrite, or output.overwrite = true), or "
+                "continue it from its checkpoint with vdem run --resume");
   fs::path folder = fs::path(path).parent_path();
   if (folder.empty()) folder = ".";
   std::error_code ec;

@@ -67,6 +67,12 @@ TEST_F(Faults, QuietPrintsOnlyTheSummary) {
   expect_all(q.output, {"tiny: 2 particles, 54 steps", "max load 0 lbf", "lbf*in"});
   EXPECT_EQ(std::count(q.output.begin(), q.output.end(), '\n'), 1) << q.output;
   expect_complete(path("out/tiny.h5"));
+  // The same case again without --overwrite: refused, with the ways out named (the message once
+  // said only "ask for overwrite"), and the finished file untouched.
+  expect_error(run_scene(kValid, {"--quiet"}),
+               {"tiny.h5' already exists (a finished run): refusing to overwrite it",
+                "vdem run --overwrite, or output.overwrite = true"});
+  expect_complete(path("out/tiny.h5"));
   const CliResult v = run_scene(kValid, {"--verbose", "--overwrite"});
   EXPECT_EQ(v.status, 0) << v.output;
   expect_all(v.output, {"critical time step", "plan: 2 particles, 54 steps of dt = 1.843e-05 s",
