@@ -153,20 +153,19 @@ class PairContacts {
       add_typed_stored_energy(p, add);
       return;
     }
-    const auto pairs = nb_.pairs();
-    for (std::size_t k = 0; k < pairs.size(); ++k) {
-      const std::uint32_t i = pairs[k].i, j = pairs[k].j;
-      const double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j];
-      const double reach = ri_[k] + rj_[k];
-      const double dist2 = dx * dx + dy * dy;
-      if (dist2 < reach * reach && dist2 > 0)
-        add(PairModel::stored_energy(coeff_, history_.get(k), reach - std::sqrt(dist2), r_eff_[k]));
-    }
+    sum_stored_energy(
+        p, add, [this](std::size_t) -> const auto& { return coeff_; });
   }
   // The same with each pair's law set. Out of line: the untyped sums above keep the code (and
   // the bits: the compiler's fused multiply-adds of the sum) they had without types.
   template <class Add>
   [[gnu::noinline]] void add_typed_stored_energy(const Particles& p, Add& add) const {
+    sum_stored_energy(
+        p, add, [this](std::size_t k) -> const auto& { return coefficients(k); });
+  }
+  // add(stored energy) of every touching pair, with pair k's coefficients coeffs(k).
+  template <class Add, class Coeffs>
+  void sum_stored_energy(const Particles& p, Add& add, Coeffs&& coeffs) const {
     const auto pairs = nb_.pairs();
     for (std::size_t k = 0; k < pairs.size(); ++k) {
       const std::uint32_t i = pairs[k].i, j = pairs[k].j;
@@ -174,7 +173,7 @@ class PairContacts {
       const double reach = ri_[k] + rj_[k];
       const double dist2 = dx * dx + dy * dy;
       if (dist2 < reach * reach && dist2 > 0)
-        add(PairModel::stored_energy(coefficients(k), history_.get(k), reach - std::sqrt(dist2),
+        add(PairModel::stored_energy(coeffs(k), history_.get(k), reach - std::sqrt(dist2),
                                      r_eff_[k]));
     }
   }
