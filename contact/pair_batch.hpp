@@ -503,8 +503,9 @@ template <class Model>
   alignas(64) double column[fields * detail::pair_block];
   auto laws = [&](std::size_t base, std::size_t n) {
     // Each field read from the entry in memory as the double it is (a copy of the whole entry
-    // first went through the stack as one 64-byte store, which the field loads could not be
-    // forwarded from: the typed step took 2.7x the untyped one, now 1.3x).
+    // goes through the stack as one 64-byte store, which the field loads cannot be forwarded
+    // from). The typed step still takes 2.3x the untyped one (BM_StepTyped / BM_Step, one core):
+    // this copy and the law loops reading columns instead of one law set.
     for (std::size_t m = 0; m < n; ++m) {
       const auto* e =
           reinterpret_cast<const unsigned char*>(&table.entries[table.pair_entry[base + m]]);
